@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(PBRT_SHARED_SCENES_DIR "${PROJECT_SOURCE_DIR}/../shared/scenes" CACHE PATH
+  "The read-only pbrt scenes shared with the project")
+
+file(GLOB core_test_sources CONFIGURE_DEPENDS core/*_test.cpp)
+add_executable(core_tests ${core_test_sources})
+target_link_libraries(core_tests PRIVATE pbrt_core GTest::gtest GTest::gtest_main)
+target_compile_options(core_tests PRIVATE ${PBRT_WARNING_FLAGS})
+target_compile_definitions(core_tests PRIVATE
+  PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}"
+  PBRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
