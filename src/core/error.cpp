@@ -75,6 +75,10 @@ SceneError::SceneError(const SourceLocation& loc, const std::string& message)
       location_(loc),
       message_(message) {}
 
+SceneError::SceneError(const SourceLocation& loc, const std::string& message,
+                       const std::string& formatted)
+    : std::runtime_error(formatted), location_(loc), message_(message) {}
+
 void throwSceneError(const SourceLocation& loc, const std::string& message) {
     throw SceneError(loc, message);
 }

@@ -62,6 +62,9 @@ std::string formatDiagnostic(Severity severity, const SourceLocation& loc,
 class SceneError : public std::runtime_error {
 public:
     SceneError(const SourceLocation& loc, const std::string& message);
+    // With the text already formatted (several errors reported at once).
+    SceneError(const SourceLocation& loc, const std::string& message,
+               const std::string& formatted);
     const SourceLocation& location() const { return location_; }
     const std::string& message() const { return message_; }
 

@@ -1,0 +1,193 @@
+// pbrt: renders pbrt scene files with dynamically loaded plugins.
+//
+// Exit status: 0 success, 1 scene (or output) error, 2 usage error.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/loader.h"
+#include "core/parallel.h"
+#include "core/parser.h"
+#include "core/plugin_registry.h"
+#include "core/render_job.h"
+#include "core/stats.h"
+#include "core/suggest.h"
+#include "plugin_docs.h"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: pbrt [options] scene.pbrt...
+
+Renders pbrt scene files (pbrt-v1/v2 fully, the geometry of v3/v4) with plugins loaded at run
+time. Several files are read in order as one scene.
+
+options:
+  --help              show this help and exit
+  --version           print the version and plugin ABI and exit
+  --check             parse, load and validate everything, but do not render
+  --list-plugins      list the plugins found on the plugin path
+  --describe NAME     print a plugin's parameters and requirements
+  --plugin-reference  print the plugin reference (docs/plugins.md) in Markdown
+  --threads N         worker threads (default: all cores)
+  --quiet             no progress bar and no informational messages (warnings still shown)
+  --stats FILE        write what the run did as JSON (plugins, rays, texels, files, ...)
+
+plugins are found in the core's plugin directory and in PBRT_PLUGIN_PATH (colon-separated).
+exit status: 0 success, 1 scene error, 2 usage error.
+)";
+
+struct Options {
+    std::vector<std::string> scenes;
+    bool check = false, listPlugins = false, quiet = false, reference = false;
+    std::string describe, statsFile;
+    int threads = 0;
+};
+
+Options parseArguments(int argc, char** argv) {
+    Options o;
+    auto value = [&](int& i, const char* flag) -> std::string {
+        if (i + 1 >= argc) throw pbrt::UsageError(std::string(flag) + " needs a value");
+        return argv[++i];
+    };
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        if (a == "--help" || a == "-h") {
+            std::cout << kUsage;
+            std::exit(0);
+        } else if (a == "--version") {
+            std::cout << "pbrt " << PBRT_VERSION_STRING << " (plugin ABI " << PBRT_PLUGIN_ABI
+                      << ")\n";
+            std::exit(0);
+        } else if (a == "--check") {
+            o.check = true;
+        } else if (a == "--list-plugins") {
+            o.listPlugins = true;
+        } else if (a == "--plugin-reference") {
+            o.reference = true;
+        } else if (a == "--describe") {
+            o.describe = value(i, "--describe");
+        } else if (a == "--quiet") {
+            o.quiet = true;
+        } else if (a == "--stats") {
+            o.statsFile = value(i, "--stats");
+        } else if (a == "--threads" || a == "--nthreads") {
+            std::string v = value(i, "--threads");
+            char* end = nullptr;
+            long n = std::strtol(v.c_str(), &end, 10);
+            if (v.empty() || *end != 0 || n < 1 || n > 4096)
+                throw pbrt::UsageError("--threads needs a whole number from 1 to 4096, not '" +
+                                       v + "'");
+            o.threads = static_cast<int>(n);
+        } else if (a.size() > 1 && a[0] == '-') {
+            throw pbrt::UsageError("unknown option '" + a + "'");
+        } else {
+            o.scenes.push_back(a);
+        }
+    }
+    if (o.scenes.empty() && !o.listPlugins && o.describe.empty() && !o.reference)
+        throw pbrt::UsageError("no scene file given");
+    return o;
+}
+
+int describe(pbrt::PluginRegistry& registry, const std::string& name) {
+    std::vector<std::string> problems;
+    std::vector<const pbrt::PluginInfo*> all = pbrt::loadAllPlugins(registry, &problems);
+    bool found = false;
+    for (const pbrt::PluginInfo* info : all)
+        if (info->name == name) {
+            std::cout << (found ? "\n" : "") << pbrt::describePlugin(*info);
+            found = true;
+        }
+    if (found) return 0;
+    std::vector<std::string> names;
+    for (const pbrt::PluginInfo* info : all) names.push_back(info->name);
+    std::vector<std::string> close = pbrt::closestNames(name, names);
+    std::cerr << "pbrt: error: no plugin named '" << name << "'";
+    if (!close.empty()) std::cerr << "; did you mean " << pbrt::quotedList(close) << "?";
+    std::cerr << " (pbrt --list-plugins lists them)\n";
+    return 2;
+}
+
+void writeStats(const std::string& path, double seconds) {
+    std::ofstream out(path);
+    out << pbrt::Stats::instance().toJson(seconds);
+    if (!out) throw std::runtime_error("cannot write stats file '" + path + "'");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    auto start = std::chrono::steady_clock::now();
+    Options options;
+    try {
+        options = parseArguments(argc, argv);
+    } catch (const pbrt::UsageError& e) {
+        std::cerr << "pbrt: error: " << e.what() << "\n(pbrt --help shows the options)\n";
+        return 2;
+    }
+    auto seconds = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+
+    pbrt::PluginRegistry registry;
+    if (options.listPlugins || options.reference) {
+        std::vector<std::string> problems;
+        auto all = pbrt::loadAllPlugins(registry, &problems);
+        for (const std::string& p : problems) std::cerr << "pbrt: warning: " << p << "\n";
+        std::cout << (options.reference ? pbrt::pluginReferenceMarkdown(all)
+                                        : pbrt::listPlugins(all));
+        if (options.scenes.empty() && options.describe.empty()) return 0;
+    }
+    if (!options.describe.empty()) {
+        int status = describe(registry, options.describe);
+        if (status != 0 || options.scenes.empty()) return status;
+    }
+
+    pbrt::setThreadCount(options.threads);
+    pbrt::Diagnostics diagnostics;
+    int status = 0;
+    try {
+        pbrt::SceneDescription description = pbrt::parseSceneFiles(options.scenes, diagnostics);
+        for (const std::string& f : description.filesRead) pbrt::Stats::instance().addFileRead(f);
+        pbrt::LoadedScene loaded = pbrt::loadScene(description, registry, diagnostics);
+        if (options.check) {
+            if (!options.quiet) {
+                const pbrt::Geometry& g = loaded.scene->geometry();
+                std::cout << "pbrt: " << options.scenes.back() << ": OK (" << g.meshes.size()
+                          << " meshes, " << g.triangleCount() << " triangles, "
+                          << g.quadrics.size() << " exact quadrics, "
+                          << diagnostics.warningCount() << " warnings)\n";
+            }
+        } else {
+            pbrt::RenderJob job{*loaded.scene,         *loaded.sampler, *loaded.camera,
+                                *loaded.integrator,    *loaded.film,    loaded.cameraToWorld,
+                                pbrt::RenderOptions{}, diagnostics,     {}};
+            job.options.quiet = options.quiet;
+            loaded.renderer->render(job);
+            if (!options.quiet)
+                for (const std::string& path : job.filesWritten)
+                    std::cout << "pbrt: wrote " << path << "\n";
+        }
+    } catch (const pbrt::SceneError& e) {
+        std::cerr << e.what() << "\n";
+        status = 1;
+    } catch (const std::exception& e) {
+        std::cerr << "pbrt: error: " << e.what() << "\n";
+        status = 1;
+    }
+    if (!options.statsFile.empty()) {
+        try {
+            writeStats(options.statsFile, seconds());
+        } catch (const std::exception& e) {
+            std::cerr << "pbrt: error: " << e.what() << "\n";
+            status = 1;
+        }
+    }
+    return status;
+}

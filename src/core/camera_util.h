@@ -1,0 +1,34 @@
+// Shared by the projective cameras: pbrt's screen window and thin-lens sampling.
+#pragma once
+
+#include <cmath>
+
+#include <glm/vec2.hpp>
+
+#include "core/plugin.h"
+
+namespace pbrt {
+
+struct ScreenWindow {
+    double x0 = -1, x1 = 1, y0 = -1, y1 = 1;
+    // Raster (continuous pixel) position to screen space; raster y grows downwards.
+    glm::dvec2 fromRaster(double x, double y, const ImageGeometry& film) const {
+        return {x0 + (x / film.xResolution) * (x1 - x0), y1 - (y / film.yResolution) * (y1 - y0)};
+    }
+};
+
+// pbrt's rule: the window spans [-1,1] on the shorter image axis, [-aspect, aspect] on the
+// longer. `frameaspectratio` (if given, > 0) overrides the film's aspect, and `screenwindow`
+// (4 floats) overrides both. Reads those two parameters from the camera's table.
+ScreenWindow computeScreenWindow(const PluginParams& params, const ImageGeometry& film);
+
+// Uniform point on the unit disk from two uniforms (Shirley-Chiu concentric mapping).
+glm::dvec2 concentricSampleDisk(double u, double v);
+
+}  // namespace pbrt
+
+namespace pbrt {
+// A world-space ray from a camera-space origin and direction (direction normalized).
+Ray cameraToWorldRay(const Mat4& cameraToWorld, const glm::dvec3& origin,
+                     const glm::dvec3& direction);
+}  // namespace pbrt

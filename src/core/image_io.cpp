@@ -1,0 +1,126 @@
+#include "core/image_io.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImathBox.h>
+
+namespace pbrt {
+
+std::string temporaryPathFor(const std::string& path) {
+    static std::atomic<int> counter{0};
+    return path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
+}
+
+void commitTemporary(const std::string& temporary, const std::string& path) {
+    if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+        int err = errno;
+        std::remove(temporary.c_str());
+        throw std::runtime_error("cannot write '" + path + "': " + std::strerror(err));
+    }
+}
+
+void writeFileAtomically(const std::string& path, const std::string& bytes) {
+    std::string temporary = temporaryPathFor(path);
+    {
+        std::ofstream out(temporary, std::ios::binary);
+        if (!out) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        out.flush();
+        if (!out) {
+            int err = errno;
+            out.close();
+            std::remove(temporary.c_str());
+            throw std::runtime_error("cannot write '" + path + "': " + std::strerror(err));
+        }
+    }
+    commitTemporary(temporary, path);
+}
+
+void writeEXR(const std::string& path, const RGBImage& image) {
+    std::string temporary = temporaryPathFor(path);
+    try {
+        int displayWidth = image.displayWidth > 0 ? image.displayWidth : image.width;
+        int displayHeight = image.displayHeight > 0 ? image.displayHeight : image.height;
+        Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(displayWidth - 1, displayHeight - 1));
+        Imath::Box2i data(Imath::V2i(image.xOffset, image.yOffset),
+                          Imath::V2i(image.xOffset + image.width - 1,
+                                     image.yOffset + image.height - 1));
+        Imf::Header header(display, data);
+        header.channels().insert("R", Imf::Channel(Imf::FLOAT));
+        header.channels().insert("G", Imf::Channel(Imf::FLOAT));
+        header.channels().insert("B", Imf::Channel(Imf::FLOAT));
+        Imf::OutputFile file(temporary.c_str(), header);
+        Imf::FrameBuffer frame;
+        // OpenEXR addresses the buffer with absolute data-window coordinates.
+        char* base = const_cast<char*>(reinterpret_cast<const char*>(image.pixels.data())) -
+                     (static_cast<ptrdiff_t>(image.xOffset) +
+                      static_cast<ptrdiff_t>(image.yOffset) * image.width) *
+                         static_cast<ptrdiff_t>(sizeof(glm::vec3));
+        size_t xStride = sizeof(glm::vec3), yStride = sizeof(glm::vec3) * image.width;
+        frame.insert("R", Imf::Slice(Imf::FLOAT, base, xStride, yStride));
+        frame.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xStride, yStride));
+        frame.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xStride, yStride));
+        file.setFrameBuffer(frame);
+        file.writePixels(image.height);
+    } catch (const std::exception& e) {
+        std::remove(temporary.c_str());
+        throw std::runtime_error("cannot write '" + path + "': " + e.what());
+    }
+    commitTemporary(temporary, path);
+}
+
+RGBImage readEXR(const std::string& path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        Imath::Box2i dw = file.header().dataWindow();
+        RGBImage image;
+        image.width = dw.max.x - dw.min.x + 1;
+        image.height = dw.max.y - dw.min.y + 1;
+        Imath::Box2i display = file.header().displayWindow();
+        image.xOffset = dw.min.x;
+        image.yOffset = dw.min.y;
+        image.displayWidth = display.max.x - display.min.x + 1;
+        image.displayHeight = display.max.y - display.min.y + 1;
+        image.pixels.assign(static_cast<size_t>(image.width) * image.height, glm::vec3(0));
+        char* base = reinterpret_cast<char*>(image.pixels.data()) -
+                     (static_cast<ptrdiff_t>(dw.min.x) +
+                      static_cast<ptrdiff_t>(dw.min.y) * image.width) *
+                         static_cast<ptrdiff_t>(sizeof(glm::vec3));
+        size_t xStride = sizeof(glm::vec3), yStride = sizeof(glm::vec3) * image.width;
+        Imf::FrameBuffer frame;
+        const char* names[3] = {"R", "G", "B"};
+        for (int c = 0; c < 3; ++c) {
+            const char* name = file.header().channels().findChannel(names[c]) ? names[c] : "Y";
+            frame.insert(name, Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xStride, yStride));
+        }
+        file.setFrameBuffer(frame);
+        file.readPixels(dw.min.y, dw.max.y);
+        return image;
+    } catch (const std::exception& e) {
+        throw std::runtime_error("cannot read '" + path + "': " + e.what());
+    }
+}
+
+std::string insertFileSuffix(const std::string& path, const std::string& suffix) {
+    if (suffix.empty()) return path;
+    size_t slash = path.find_last_of('/');
+    size_t dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash) ||
+        dot == (slash == std::string::npos ? 0 : slash + 1))
+        return path + suffix;
+    return path.substr(0, dot) + suffix + path.substr(dot);
+}
+
+}  // namespace pbrt

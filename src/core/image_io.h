@@ -1,0 +1,35 @@
+// OpenEXR reading and writing (RGB float). Writes go to a temporary name beside the target and
+// are renamed into place, so no file under its final name is ever partial.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace pbrt {
+
+struct RGBImage {
+    int width = 0, height = 0;
+    // Placement in a larger display window (a film's crop window); 0 = the image itself.
+    int xOffset = 0, yOffset = 0, displayWidth = 0, displayHeight = 0;
+    std::vector<glm::vec3> pixels;  // row-major, top row first
+    glm::vec3& at(int x, int y) { return pixels[static_cast<size_t>(y) * width + x]; }
+    const glm::vec3& at(int x, int y) const { return pixels[static_cast<size_t>(y) * width + x]; }
+};
+
+// Throws std::runtime_error with the path and the reason on failure.
+void writeEXR(const std::string& path, const RGBImage& image);
+RGBImage readEXR(const std::string& path);
+
+// Writes bytes atomically (temporary file + rename). Throws std::runtime_error naming the file.
+void writeFileAtomically(const std::string& path, const std::string& bytes);
+// A temporary path beside `path`, unique to this process and call.
+std::string temporaryPathFor(const std::string& path);
+// rename() the temporary into place, or throw naming the file.
+void commitTemporary(const std::string& temporary, const std::string& path);
+
+// Inserts suffix before the extension: ("out/a.exr", ".3") -> "out/a.3.exr".
+std::string insertFileSuffix(const std::string& path, const std::string& suffix);
+
+}  // namespace pbrt

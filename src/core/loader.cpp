@@ -1,0 +1,309 @@
+#include "core/loader.h"
+
+#include <algorithm>
+
+#include "core/shapes.h"
+#include "core/stats.h"
+#include "core/suggest.h"
+
+namespace pbrt {
+
+namespace {
+
+// pbrt names (v1 to v4) that this build does not implement, and what renders in their place.
+// A name here never errors: old scenes keep working, with one warning naming the stand-in.
+struct StandIn {
+    PluginCategory category;
+    const char* pbrtName;
+    const char* standIn;
+};
+constexpr StandIn kStandIns[] = {
+    {PluginCategory::Sampler, "lowdiscrepancy", "random"},
+    {PluginCategory::Sampler, "halton", "random"},
+    {PluginCategory::Sampler, "sobol", "random"},
+    {PluginCategory::Sampler, "zsobol", "random"},
+    {PluginCategory::Sampler, "paddedsobol", "random"},
+    {PluginCategory::Sampler, "pmj02bn", "random"},
+    {PluginCategory::Sampler, "bestcandidate", "random"},
+    {PluginCategory::Sampler, "adaptive", "random"},
+    {PluginCategory::Sampler, "02sequence", "random"},
+    {PluginCategory::Sampler, "maxmindist", "random"},
+    {PluginCategory::Sampler, "independent", "random"},
+    {PluginCategory::Integrator, "directlighting", "visibility"},
+    {PluginCategory::Integrator, "path", "visibility"},
+    {PluginCategory::Integrator, "volpath", "visibility"},
+    {PluginCategory::Integrator, "bdpt", "visibility"},
+    {PluginCategory::Integrator, "mlt", "visibility"},
+    {PluginCategory::Integrator, "sppm", "visibility"},
+    {PluginCategory::Integrator, "photonmap", "visibility"},
+    {PluginCategory::Integrator, "exphotonmap", "visibility"},
+    {PluginCategory::Integrator, "irradiancecache", "visibility"},
+    {PluginCategory::Integrator, "igi", "visibility"},
+    {PluginCategory::Integrator, "whitted", "visibility"},
+    {PluginCategory::Integrator, "ambientocclusion", "visibility"},
+    {PluginCategory::Integrator, "diffuseprt", "visibility"},
+    {PluginCategory::Integrator, "glossyprt", "visibility"},
+    {PluginCategory::Integrator, "useprobes", "visibility"},
+    {PluginCategory::Integrator, "dipolesubsurface", "visibility"},
+    {PluginCategory::Integrator, "simplepath", "visibility"},
+    {PluginCategory::Integrator, "simplevolpath", "visibility"},
+    {PluginCategory::Integrator, "lightpath", "visibility"},
+    {PluginCategory::Integrator, "randomwalk", "visibility"},
+    {PluginCategory::Integrator, "aov", "visibility"},
+    {PluginCategory::Film, "rgb", "image"},
+    {PluginCategory::Film, "gbuffer", "image"},
+    {PluginCategory::Film, "spectral", "image"},
+    {PluginCategory::Accelerator, "bvh", "embree"},
+    {PluginCategory::Accelerator, "kdtree", "embree"},
+    {PluginCategory::Accelerator, "grid", "embree"},
+    {PluginCategory::Renderer, "sampler", "still_renderer"},
+    {PluginCategory::Renderer, "metropolis", "still_renderer"},
+    {PluginCategory::Renderer, "createprobes", "still_renderer"},
+    {PluginCategory::Renderer, "surfacepoints", "still_renderer"},
+    {PluginCategory::Renderer, "aggregatetest", "still_renderer"},
+    {PluginCategory::Camera, "realistic", "perspective"},
+    {PluginCategory::Camera, "spherical", "environment"},
+};
+
+const char* standInFor(PluginCategory category, const std::string& name) {
+    for (const StandIn& s : kStandIns)
+        if (s.category == category && name == s.pbrtName) return s.standIn;
+    return nullptr;
+}
+
+const PluginSpec& specOf(const SceneDescription& d, PluginCategory category) {
+    switch (category) {
+        case PluginCategory::Sampler: return d.sampler;
+        case PluginCategory::Camera: return d.camera;
+        case PluginCategory::Integrator: return d.surfaceIntegrator;
+        case PluginCategory::Film: return d.film;
+        case PluginCategory::Renderer: return d.renderer;
+        case PluginCategory::Accelerator: return d.accelerator;
+    }
+    return d.film;
+}
+
+// Resolves the name, opens the module. Errors carry the directive's location.
+ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category,
+                       PluginRegistry& registry, Diagnostics& diag) {
+    const PluginSpec& spec = specOf(d, category);
+    ResolvedPlugin r;
+    r.category = category;
+    r.spec = spec.given() ? &spec : nullptr;
+    r.writtenName = spec.name;
+    r.name = spec.given() ? spec.name : defaultPluginName(category);
+    SourceLocation where = spec.given() ? spec.location : SourceLocation{};
+    try {
+        std::string path = registry.findModule(category, r.name);
+        if (path.empty()) {
+            if (const char* standIn = standInFor(category, r.name)) {
+                diag.warning(where, std::string(categoryNoun(category)) + " '" + r.name +
+                                        "' is not in this build; using '" + standIn +
+                                        "' in its place");
+                r.name = standIn;
+            } else {
+                // A name of another category written in the wrong directive?
+                for (PluginCategory other : kAllCategories) {
+                    if (other == category) continue;
+                    if (!registry.findModule(other, r.name).empty() ||
+                        standInFor(other, r.name)) {
+                        throwSceneError(where, "'" + r.name + "' is a " + categoryNoun(other) +
+                                                   ", not a " + categoryNoun(category) +
+                                                   ": name it with the " +
+                                                   categoryDirective(other) + " directive (" +
+                                                   categoryDirective(other) + " \"" + r.name +
+                                                   "\")");
+                    }
+                }
+            }
+        }
+        r.module = &registry.load(category, r.name);
+    } catch (const PluginError& e) {
+        throwSceneError(where, e.what());
+    }
+    return r;
+}
+
+template <typename T>
+std::unique_ptr<T> create(const ResolvedPlugin& r, const CreateContext& context,
+                          Diagnostics& diag) {
+    static const ParamSet kEmpty;
+    const ParamSet& params = r.spec ? r.spec->params : kEmpty;
+    SourceLocation where = r.spec ? r.spec->location : SourceLocation{};
+    checkParameters(params, *r.module->info, where, diag);
+    PluginParams pluginParams(params, *r.module->info, where);
+    std::unique_ptr<Plugin> plugin = r.module->manifest->create(pluginParams, context);
+    T* typed = dynamic_cast<T*>(plugin.get());
+    if (!typed)
+        throwSceneError(where, "module '" + r.module->path + "' does not implement a " +
+                                   categoryNoun(r.category));
+    plugin.release();
+    return std::unique_ptr<T>(typed);
+}
+
+void warnDescriptions(const SceneDescription& d, const ResolvedPlugin& integrator,
+                      Diagnostics& diag) {
+    if (integrator.module->info->providesCapability("shading")) return;
+    const std::string why = "kept as a description: surface integrator '" + integrator.name +
+                            "' does not shade";
+    for (const MaterialDesc& m : d.materials)
+        if (!m.type.empty() && m.type != "none" && m.type != "interface")
+            diag.warningOnce("material:" + m.type, m.location,
+                             "material '" + m.type + "' is " + why);
+    for (const TextureDesc& t : d.textures)
+        diag.warningOnce("texture:" + t.className, t.location,
+                         "texture '" + t.className + "' is " + why);
+    for (const LightDesc& l : d.lights)
+        diag.warningOnce("light:" + l.type, l.location, "light '" + l.type + "' is " + why);
+    for (const LightDesc& l : d.areaLights)
+        diag.warningOnce("arealight:" + l.type, l.location,
+                         "area light '" + l.type + "' is " + why);
+    for (const MediumDesc& m : d.media)
+        diag.warningOnce("medium:" + m.type, m.location,
+                         "medium '" + m.type + "' is kept as a description: volumes are not "
+                         "simulated");
+    if (d.volumeIntegrator.given())
+        diag.warning(d.volumeIntegrator.location,
+                     "volume integrator '" + d.volumeIntegrator.name +
+                         "' is kept as a description: volumes are not simulated");
+    if (d.pixelFilter.given() && d.pixelFilter.name != "box")
+        diag.warning(d.pixelFilter.location, "pixel filter '" + d.pixelFilter.name +
+                                                 "' is kept as a description; films here "
+                                                 "use a box filter of one pixel");
+}
+
+void warnUnusedShapeParameters(const SceneDescription& d, Diagnostics& diag) {
+    auto check = [&](const ShapeDesc& s) {
+        for (const Param* p : s.params.unused())
+            diag.warningOnce("unused:" + p->location.str() + p->name, p->location,
+                             "parameter '" + p->declaration() + "' is not used by shape '" +
+                                 s.type + "'");
+    };
+    for (const ShapeDesc& s : d.shapes) check(s);
+    for (const auto& [name, shapes] : d.objects)
+        for (const ShapeDesc& s : shapes) check(s);
+}
+
+}  // namespace
+
+const char* defaultPluginName(PluginCategory category) {
+    switch (category) {
+        case PluginCategory::Sampler: return "stratified";
+        case PluginCategory::Camera: return "perspective";
+        case PluginCategory::Integrator: return "visibility";
+        case PluginCategory::Film: return "image";
+        case PluginCategory::Renderer: return "still_renderer";
+        case PluginCategory::Accelerator: return "embree";
+    }
+    return "";
+}
+
+const ResolvedPlugin* LoadedScene::find(PluginCategory category) const {
+    for (const ResolvedPlugin& r : resolved)
+        if (r.category == category) return &r;
+    return nullptr;
+}
+
+void checkParameters(const ParamSet& params, const PluginInfo& info,
+                     const SourceLocation& directive, Diagnostics& diagnostics) {
+    std::vector<std::string> known;
+    for (const ParamSpec& s : info.params) known.push_back(s.name);
+    for (const Param& p : params.params()) {
+        const ParamSpec* s = info.findParam(p.name);
+        if (!s) {
+            std::string message = "parameter '" + p.declaration() + "' is not used by " +
+                                  categoryNoun(info.category) + " '" + info.name + "'";
+            std::vector<std::string> close = closestNames(p.name, known);
+            if (!close.empty()) message += "; did you mean " + quotedList(close) + "?";
+            diagnostics.warning(p.location, message);
+            p.used = true;  // reported once, here
+            continue;
+        }
+        std::string written = paramTypeName(p.type);
+        bool compatible = written == s->type || (s->type == "float" && written == "integer") ||
+                          (s->type == "string" && written == "texture");
+        if (!compatible)
+            throwSceneError(p.location, "parameter '" + p.declaration() + "' of " +
+                                            categoryNoun(info.category) + " '" + info.name +
+                                            "' must be '" + s->type + " " + s->name + "'");
+    }
+    for (const ParamSpec& s : info.params)
+        if (s.required && !params.has(s.name))
+            throwSceneError(directive, std::string(categoryNoun(info.category)) + " '" +
+                                           info.name + "' needs parameter '" + s.type + " " +
+                                           s.name + "' (" + s.description + ")");
+}
+
+std::vector<std::string> compatibilityConflicts(const std::vector<ResolvedPlugin>& plugins) {
+    std::vector<std::string> conflicts;
+    for (const ResolvedPlugin& r : plugins) {
+        for (const Requirement& req : r.module->info->requirements) {
+            const ResolvedPlugin* other = nullptr;
+            for (const ResolvedPlugin& o : plugins)
+                if (o.category == req.category) other = &o;
+            if (!other) continue;  // category not loaded (e.g. no accelerator without rays)
+            if (other->module->info->providesCapability(req.capability)) continue;
+            std::string message = std::string(categoryNoun(r.category)) + " '" + r.name +
+                                  "' needs a " + categoryNoun(req.category) +
+                                  " that provides '" + req.capability + "', but " +
+                                  categoryNoun(req.category) + " '" + other->name +
+                                  "' does not; " + req.advice;
+            SourceLocation where = r.spec ? r.spec->location
+                                          : (other->spec ? other->spec->location
+                                                         : SourceLocation{});
+            conflicts.push_back(formatDiagnostic(Severity::Error, where, message));
+        }
+    }
+    return conflicts;
+}
+
+LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry,
+                      Diagnostics& diag) {
+    LoadedScene out;
+    for (PluginCategory c : {PluginCategory::Film, PluginCategory::Sampler,
+                             PluginCategory::Camera, PluginCategory::Integrator,
+                             PluginCategory::Renderer})
+        out.resolved.push_back(resolve(d, c, registry, diag));
+
+    // The accelerator is opened only if the scene names one or the integrator traces rays.
+    const ResolvedPlugin& integrator = out.resolved[3];
+    bool needsRays = false;
+    for (const Requirement& req : integrator.module->info->requirements)
+        needsRays = needsRays || req.category == PluginCategory::Accelerator;
+    if (needsRays || d.accelerator.given())
+        out.resolved.push_back(resolve(d, PluginCategory::Accelerator, registry, diag));
+
+    std::vector<std::string> conflicts = compatibilityConflicts(out.resolved);
+    if (!conflicts.empty()) {
+        std::string all;
+        for (const std::string& c : conflicts) all += (all.empty() ? "" : "\n") + c;
+        throw SceneError(SourceLocation{}, all, all);
+    }
+
+    CreateContext context{diag, d, {}, d.camera.cameraToWorld};
+    out.film = create<Film>(out.resolved[0], context, diag);
+    context.film = out.film->geometry();
+    out.sampler = create<Sampler>(out.resolved[1], context, diag);
+    out.sampler->configure(context.film);
+    out.camera = create<Camera>(out.resolved[2], context, diag);
+    out.integrator = create<SurfaceIntegrator>(out.resolved[3], context, diag);
+    out.renderer = create<Renderer>(out.resolved[4], context, diag);
+    std::unique_ptr<Accelerator> accelerator;
+    if (const ResolvedPlugin* a = out.find(PluginCategory::Accelerator))
+        accelerator = create<Accelerator>(*a, context, diag);
+    out.cameraToWorld = d.camera.cameraToWorld;
+
+    warnDescriptions(d, integrator, diag);
+
+    std::vector<std::string> files;
+    Geometry geometry = buildGeometry(d, diag, &files);
+    for (const std::string& f : files) Stats::instance().addFileRead(f);
+    warnUnusedShapeParameters(d, diag);
+
+    // Created now (so its parameters are checked), built only if an integrator asks for rays.
+    if (!out.integrator->needsRayQueries()) accelerator.reset();
+    out.scene = std::make_unique<Scene>(std::move(geometry), std::move(accelerator));
+    return out;
+}
+
+}  // namespace pbrt

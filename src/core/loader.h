@@ -1,0 +1,58 @@
+// The loader: turns a SceneDescription into plugins and a Scene, ready to render.
+//
+// For each category it resolves the plugin name (the scene's, or the default), maps pbrt names
+// this build does not implement to a stand-in with a warning, checks every parameter against
+// the plugin's table (wrong type and missing required ones are errors, unknown ones warnings),
+// checks that the chosen plugins can work together (each conflict in one sentence that says
+// what to use instead), and only then creates them. Only the modules the scene needs are opened.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/plugin.h"
+#include "core/plugin_registry.h"
+#include "core/render_job.h"
+#include "core/scene.h"
+
+namespace pbrt {
+
+struct ResolvedPlugin {
+    PluginCategory category;
+    std::string name;               // the module's name (after stand-in mapping)
+    std::string writtenName;        // as written in the scene ("" if defaulted)
+    const PluginSpec* spec = nullptr;  // the directive, or nullptr if defaulted
+    const LoadedModule* module = nullptr;
+};
+
+struct LoadedScene {
+    std::vector<ResolvedPlugin> resolved;  // in the order they were loaded
+    std::unique_ptr<Film> film;
+    std::unique_ptr<Sampler> sampler;
+    std::unique_ptr<Camera> camera;
+    std::unique_ptr<SurfaceIntegrator> integrator;
+    std::unique_ptr<Renderer> renderer;
+    std::unique_ptr<Scene> scene;
+    Mat4 cameraToWorld{1.0};
+
+    const ResolvedPlugin* find(PluginCategory category) const;
+};
+
+// The defaults used when a scene names no plugin of a category.
+const char* defaultPluginName(PluginCategory category);
+
+// Throws SceneError (with the directive's location) for any problem.
+LoadedScene loadScene(const SceneDescription& description, PluginRegistry& registry,
+                      Diagnostics& diagnostics);
+
+// Checks a parameter set against a table: errors for wrong types and missing required
+// parameters, warnings for parameters the table does not know. Exposed for tests.
+void checkParameters(const ParamSet& params, const PluginInfo& info,
+                     const SourceLocation& directive, Diagnostics& diagnostics);
+
+// Each requirement of each plugin that the chosen one of its category does not provide, as a
+// formatted error. Empty when the combination works. Exposed for tests.
+std::vector<std::string> compatibilityConflicts(const std::vector<ResolvedPlugin>& plugins);
+
+}  // namespace pbrt

@@ -1,0 +1,260 @@
+// Plugin interfaces, descriptions and the export macro.
+//
+// Every sampler, camera, surface integrator, film, renderer and accelerator is its own shared
+// module, loaded by name at run time (see plugin_loader.h). A module exports one C symbol,
+// pbrt_plugin_manifest, whose first two fields (ABI number and core version) are checked before
+// anything else in it is touched. Each plugin declares a PluginInfo: category, name, one-line
+// summary, parameter table, and what it provides to and requires of the other plugins. The
+// parameter table is the single source of the plugin's parameter checking, of
+// `pbrt --describe` and of docs/plugins.md.
+//
+// The unit of work is a block of samples (a tile, or a whole hemicube face): samplers yield
+// blocks, cameras turn blocks into rays, integrators fill blocks of values, films consume them.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "core/error.h"
+#include "core/mesh.h"
+#include "core/params.h"
+#include "core/scene_description.h"
+#include "core/transform.h"
+#include "core/version.h"
+
+namespace pbrt {
+
+class Scene;
+
+enum class PluginCategory { Sampler, Camera, Integrator, Film, Renderer, Accelerator };
+constexpr PluginCategory kAllCategories[] = {
+    PluginCategory::Sampler, PluginCategory::Camera,   PluginCategory::Integrator,
+    PluginCategory::Film,    PluginCategory::Renderer, PluginCategory::Accelerator};
+
+// "sampler", "camera", "integrator", "film", "renderer", "accelerator" (module file names).
+const char* categoryName(PluginCategory category);
+// Human wording: "sampler", "camera", "surface integrator", ...
+const char* categoryNoun(PluginCategory category);
+// The directive that names a plugin of this category: "Sampler", "SurfaceIntegrator", ...
+const char* categoryDirective(PluginCategory category);
+std::optional<PluginCategory> parseCategory(std::string_view name);
+
+// One row of a plugin's parameter table.
+struct ParamSpec {
+    std::string type;          // canonical type name: "integer", "float", "string", "point3", ...
+    std::string name;
+    std::string defaultValue;  // as text ("640", "0 1 0 1", "true"); "" = none
+    std::string description;
+    bool required = false;
+};
+
+// "The chosen plugin of `category` must provide `capability`"; advice says what to use instead.
+struct Requirement {
+    PluginCategory category;
+    std::string capability;
+    std::string advice;  // e.g. "use Sampler \"hemicube_sampler\""
+};
+
+struct PluginInfo {
+    PluginCategory category;
+    std::string name;
+    std::string summary;  // one line
+    std::vector<ParamSpec> params;
+    std::vector<std::string> provides;      // capabilities offered to the other plugins
+    std::vector<Requirement> requirements;  // checked by the loader before rendering
+    std::string details;                    // optional longer text for the reference page
+
+    const ParamSpec* findParam(std::string_view name) const;
+    bool providesCapability(std::string_view capability) const;
+};
+
+// A plugin's parameters, checked against its table. Getters take defaults from the table, so a
+// default is written once. Asking for a name that is not in the table is a programming error
+// (std::logic_error).
+class PluginParams {
+public:
+    PluginParams(const ParamSet& set, const PluginInfo& info, const SourceLocation& directive);
+
+    int getInt(std::string_view name) const;
+    double getFloat(std::string_view name) const;
+    bool getBool(std::string_view name) const;
+    std::string getString(std::string_view name) const;
+    std::vector<int> getInts(std::string_view name) const;
+    std::vector<double> getFloats(std::string_view name) const;
+    std::vector<glm::dvec3> getPoint3s(std::string_view name) const;
+    std::vector<glm::dvec3> getVector3s(std::string_view name) const;
+    bool has(std::string_view name) const;  // written in the scene (not defaulted)
+
+    // Where the parameter was written, or the directive if it was not.
+    SourceLocation locationOf(std::string_view name) const;
+    [[noreturn]] void fail(std::string_view name, const std::string& message) const;
+    const ParamSet& raw() const { return set_; }
+    const SourceLocation& directiveLocation() const { return directive_; }
+    const PluginInfo& info() const { return info_; }
+
+private:
+    const ParamSpec& spec(std::string_view name) const;
+    const ParamSet& set_;
+    const PluginInfo& info_;
+    SourceLocation directive_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Data flowing through the pipeline.
+
+// The film's pixel grid: full resolution and the pixel bounds actually rendered (crop window).
+struct ImageGeometry {
+    int xResolution = 0, yResolution = 0;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [x0, x1) x [y0, y1)
+};
+
+// One frame of a render: a still image, or one camera placement of a sequence.
+struct FrameContext {
+    int index = 0;
+    int count = 1;
+    Mat4 cameraToWorld{1.0};
+    std::string fileSuffix;  // inserted before the extension of output files ("" or ".12")
+};
+
+struct CameraSample {
+    float imageX = 0, imageY = 0;  // continuous raster position
+    float lensU = 0.5f, lensV = 0.5f;
+    float time = 0;  // shutter time in [0,1]; the hemicube sampler stores the face here
+};
+
+// A block of samples: all of them fall in pixels [x0,x1) x [y0,y1), and blocks of one frame
+// cover disjoint pixels, so films can accumulate blocks concurrently without locks.
+struct SampleBlock {
+    int index = 0;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int face = -1;  // hemicube face, or -1
+    std::vector<CameraSample> samples;
+};
+
+struct RayBlock {
+    std::vector<Ray> rays;       // one per sample
+    std::vector<float> weights;  // 0 marks a sample with no ray (outside the camera's domain)
+};
+
+struct ValueBlock {
+    std::vector<glm::vec3> values;  // one per sample
+};
+
+// ---------------------------------------------------------------------------------------------
+// Interfaces. Every plugin derives from one of these.
+
+class Plugin {
+public:
+    virtual ~Plugin();
+};
+
+class Sampler : public Plugin {
+public:
+    // Called once before rendering, with the film's pixel grid.
+    virtual void configure(const ImageGeometry& film) = 0;
+    virtual int blockCount() const = 0;
+    // Deterministic for (frame, block) and thread-safe: blocks may be generated in any order.
+    virtual void generateBlock(int frame, int block, SampleBlock& out) const = 0;
+    virtual int64_t samplesPerFrame() const = 0;
+};
+
+class Camera : public Plugin {
+public:
+    // Rays in world space for every sample of the block, placed by frame.cameraToWorld.
+    virtual void generateRays(const FrameContext& frame, const SampleBlock& block,
+                              RayBlock& out) const = 0;
+};
+
+class SurfaceIntegrator : public Plugin {
+public:
+    // Whether evaluate() traces rays (so the accelerator must be built).
+    virtual bool needsRayQueries() const { return true; }
+    // Per frame, before its blocks (the seed's preProcess).
+    virtual void preprocess(const Scene& /*scene*/, const FrameContext& /*frame*/) {}
+    // Fills out.values for every sample. Thread-safe.
+    virtual void evaluate(const Scene& scene, const FrameContext& frame, const SampleBlock& block,
+                          const RayBlock& rays, ValueBlock& out) const = 0;
+};
+
+// The accumulation of one frame; blocks arrive concurrently (disjoint pixels).
+class FilmFrame {
+public:
+    virtual ~FilmFrame();
+    virtual void addBlock(const SampleBlock& block, const ValueBlock& values) = 0;
+    // Writes the frame; returns the paths written (none for film_noop).
+    virtual std::vector<std::string> write() = 0;
+};
+
+class Film : public Plugin {
+public:
+    virtual ImageGeometry geometry() const = 0;
+    virtual std::unique_ptr<FilmFrame> beginFrame(const FrameContext& frame) const = 0;
+};
+
+struct Hit {
+    float t = 0;
+    int mesh = -1;      // Geometry::meshes index, or -1 for an exact quadric
+    int quadric = -1;   // Geometry::quadrics index, or -1
+    int triangle = -1;  // triangle within the mesh
+};
+
+class Accelerator : public Plugin {
+public:
+    virtual void build(const Geometry& geometry) = 0;
+    // blocked[i] = 1 if anything lies on rays[i] within (tMin, tMax). Thread-safe.
+    virtual void occluded(const Ray* rays, size_t count, uint8_t* blocked) const = 0;
+    // Closest hit within (tMin, tMax). Thread-safe.
+    virtual bool intersect(const Ray& ray, Hit* hit) const = 0;
+};
+
+struct RenderJob;
+class Renderer : public Plugin {
+public:
+    virtual void render(RenderJob& job) = 0;
+};
+
+// What a factory gets besides its parameters.
+struct CreateContext {
+    Diagnostics& diagnostics;
+    const SceneDescription& scene;
+    ImageGeometry film;        // for cameras and samplers (valid once the film exists)
+    Mat4 cameraToWorld{1.0};   // for cameras
+};
+
+// ---------------------------------------------------------------------------------------------
+// Module manifest and export macro.
+
+using PluginInfoFunction = const PluginInfo& (*)();
+using PluginCreateFunction = std::unique_ptr<Plugin> (*)(const PluginParams&, const CreateContext&);
+
+struct PluginManifest {
+    // Checked first, before anything else is read: a mismatch is refused with both versions.
+    int abiVersion;
+    const char* coreVersion;
+    PluginInfoFunction info;
+    PluginCreateFunction create;
+};
+
+#define PBRT_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))
+#define PBRT_PLUGIN_MANIFEST_SYMBOL "pbrt_plugin_manifest"
+
+// Exports a plugin class with `static const PluginInfo& info()` and
+// `static std::unique_ptr<Class> create(const PluginParams&, const CreateContext&)`.
+#define PBRT_REGISTER_PLUGIN(Class)                                                         \
+    PBRT_PLUGIN_EXPORT const ::pbrt::PluginManifest* pbrt_plugin_manifest() {              \
+        static const ::pbrt::PluginManifest manifest = {                                    \
+            PBRT_PLUGIN_ABI, PBRT_VERSION_STRING, &Class::info,                             \
+            [](const ::pbrt::PluginParams& p,                                               \
+               const ::pbrt::CreateContext& c) -> std::unique_ptr<::pbrt::Plugin> {         \
+                return Class::create(p, c);                                                 \
+            }};                                                                             \
+        return &manifest;                                                                   \
+    }
+
+}  // namespace pbrt

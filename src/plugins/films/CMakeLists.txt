@@ -1,0 +1,1 @@
+pbrt_add_plugin(film image SOURCES image.cpp)

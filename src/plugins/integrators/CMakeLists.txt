@@ -1,0 +1,1 @@
+pbrt_add_plugin(integrator visibility SOURCES visibility.cpp)

@@ -1,0 +1,71 @@
+// Surface integrator "visibility": occlusion queries only, no shading. A sample is 1 where its
+// ray escapes the scene (within maxdistance) and 0 where anything blocks it. The rays of a
+// block go to the accelerator together.
+// Parameters: see info() below (the table is the only source).
+#include <algorithm>
+#include <cmath>
+
+#include "core/plugin.h"
+#include "core/scene.h"
+#include "core/stats.h"
+
+namespace pbrt {
+
+class VisibilityIntegrator final : public SurfaceIntegrator {
+public:
+    static const PluginInfo& info() {
+        static const PluginInfo kInfo{
+            PluginCategory::Integrator,
+            "visibility",
+            "1 where the ray escapes, 0 where it is blocked: occlusion queries, no shading.",
+            {{"float", "maxdistance", "1e30",
+              "occluders farther than this along the ray are ignored (ambient occlusion "
+              "radius)"}},
+            {"visibility"},
+            {{PluginCategory::Accelerator, "ray-queries",
+              "use Accelerator \"embree\" or \"objectlist\""}}};
+        return kInfo;
+    }
+
+    static std::unique_ptr<VisibilityIntegrator> create(const PluginParams& params,
+                                                        const CreateContext&) {
+        double maxDistance = params.getFloat("maxdistance");
+        if (!(maxDistance > 0))
+            params.fail("maxdistance", "'float maxdistance' must be positive");
+        return std::make_unique<VisibilityIntegrator>(
+            static_cast<float>(std::min(maxDistance, 1e30)));
+    }
+
+    explicit VisibilityIntegrator(float maxDistance) : maxDistance_(maxDistance) {}
+
+    void evaluate(const Scene& scene, const FrameContext&, const SampleBlock& block,
+                  const RayBlock& rays, ValueBlock& out) const override {
+        const size_t n = block.samples.size();
+        // Samples without a ray (weight 0) are not traced and read 0.
+        std::vector<Ray> traced;
+        std::vector<uint32_t> which;
+        traced.reserve(n);
+        which.reserve(n);
+        for (size_t i = 0; i < n; ++i) {
+            if (rays.weights[i] == 0.0f) continue;
+            Ray r = rays.rays[i];
+            r.tMax = std::min(r.tMax, maxDistance_);
+            traced.push_back(r);
+            which.push_back(static_cast<uint32_t>(i));
+        }
+        std::vector<uint8_t> blocked(traced.size(), 0);
+        if (!traced.empty())
+            scene.accelerator().occluded(traced.data(), traced.size(), blocked.data());
+        Stats::instance().raysTraced += static_cast<int64_t>(traced.size());
+        out.values.assign(n, glm::vec3(0.0f));
+        for (size_t k = 0; k < traced.size(); ++k)
+            out.values[which[k]] = glm::vec3(blocked[k] ? 0.0f : 1.0f);
+    }
+
+private:
+    float maxDistance_;
+};
+
+}  // namespace pbrt
+
+PBRT_REGISTER_PLUGIN(pbrt::VisibilityIntegrator)

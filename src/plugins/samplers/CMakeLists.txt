@@ -1,0 +1,2 @@
+pbrt_add_plugin(sampler random SOURCES random.cpp)
+pbrt_add_plugin(sampler stratified SOURCES stratified.cpp)
