@@ -37,6 +37,7 @@ find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
 
 include(cmake/PbrtPlugin.cmake)
 
@@ -44,6 +45,11 @@ add_subdirectory(src/core)
 add_subdirectory(src/plugins)
 add_subdirectory(src/renderers)
 add_subdirectory(src/cmd)
+
+# Everything pbrt may load at run time; tests depend on it.
+get_property(pbrt_plugin_targets GLOBAL PROPERTY PBRT_ALL_PLUGIN_TARGETS)
+add_custom_target(pbrt_all_plugins DEPENDS ${pbrt_plugin_targets})
+add_dependencies(pbrt pbrt_all_plugins)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -13,3 +13,20 @@ target_compile_definitions(core_tests PRIVATE
   PBRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(plugins)
+
+# Plugin loading, the loader, and whole renders through the real plugins.
+file(GLOB pipeline_test_sources CONFIGURE_DEPENDS plugins/*_test.cpp integration/*_test.cpp)
+add_executable(pipeline_tests ${pipeline_test_sources})
+target_link_libraries(pipeline_tests PRIVATE pbrt_core GTest::gtest GTest::gtest_main)
+target_compile_options(pipeline_tests PRIVATE ${PBRT_WARNING_FLAGS})
+target_compile_definitions(pipeline_tests PRIVATE
+  PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}"
+  PBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PBRT_BUILTIN_PLUGIN_DIR="${PBRT_PLUGIN_OUTPUT_DIR}"
+  PBRT_TEST_PLUGIN_DIR="${PBRT_TEST_PLUGIN_DIR}"
+  PBRT_UNSAFE_MODULE_DIR="${PBRT_UNSAFE_MODULE_DIR}")
+# The tests load the real plugins and the test modules at run time.
+add_dependencies(pipeline_tests test_plugins pbrt_all_plugins)
+gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)

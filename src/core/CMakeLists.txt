@@ -10,7 +10,7 @@ target_include_directories(pbrt_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pbrt>)
 target_link_libraries(pbrt_core
   PUBLIC glm::glm Threads::Threads
-  PRIVATE OpenEXR::OpenEXR TBB::tbb assimp::assimp ${CMAKE_DL_LIBS})
+  PRIVATE OpenEXR::OpenEXR TBB::tbb assimp::assimp PNG::PNG ${CMAKE_DL_LIBS})
 target_compile_options(pbrt_core PRIVATE ${PBRT_WARNING_FLAGS})
 target_compile_definitions(pbrt_core PRIVATE
   PBRT_PLUGIN_SUBDIR="${PBRT_PLUGIN_SUBDIR}"

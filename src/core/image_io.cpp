@@ -15,6 +15,10 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImathBox.h>
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
 
 namespace pbrt {
 
@@ -111,6 +115,69 @@ RGBImage readEXR(const std::string& path) {
     } catch (const std::exception& e) {
         throw std::runtime_error("cannot read '" + path + "': " + e.what());
     }
+}
+
+namespace {
+uint8_t toSRGB8(float linear) {
+    float v = std::clamp(std::isfinite(linear) ? linear : 0.0f, 0.0f, 1.0f);
+    float encoded = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+    return static_cast<uint8_t>(std::lround(encoded * 255.0f));
+}
+
+// libpng reports errors by longjmp; keep that confined to this function, whose locals are all
+// set before setjmp.
+bool encodePNG(FILE* file, const RGBImage& image, std::vector<uint8_t>& row) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    if (!png) return false;
+    png_infop info = png_create_info_struct(png);
+    if (!info || setjmp(png_jmpbuf(png)) != 0) {
+        png_destroy_write_struct(&png, &info);
+        return false;
+    }
+    png_init_io(png, file);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
+                 static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_write_info(png, info);
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            const glm::vec3& p = image.at(x, y);
+            row[3 * x] = toSRGB8(p.x);
+            row[3 * x + 1] = toSRGB8(p.y);
+            row[3 * x + 2] = toSRGB8(p.z);
+        }
+        png_write_row(png, row.data());
+    }
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    return true;
+}
+
+}  // namespace
+
+void writePNG(const std::string& path, const RGBImage& image) {
+    std::string temporary = temporaryPathFor(path);
+    FILE* file = std::fopen(temporary.c_str(), "wb");
+    if (!file) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+    std::vector<uint8_t> row(static_cast<size_t>(image.width) * 3);
+    bool ok = encodePNG(file, image, row);
+    bool closed = std::fclose(file) == 0;
+    if (!ok || !closed) {
+        std::remove(temporary.c_str());
+        throw std::runtime_error("cannot write '" + path + "': PNG encoding or I/O failed");
+    }
+    commitTemporary(temporary, path);
+}
+
+void writeImage(const std::string& path, const RGBImage& image) {
+    std::string lower = path;
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (lower.size() >= 4 && lower.compare(lower.size() - 4, 4, ".png") == 0)
+        writePNG(path, image);
+    else
+        writeEXR(path, image);
 }
 
 std::string insertFileSuffix(const std::string& path, const std::string& suffix) {

@@ -21,6 +21,10 @@ struct RGBImage {
 // Throws std::runtime_error with the path and the reason on failure.
 void writeEXR(const std::string& path, const RGBImage& image);
 RGBImage readEXR(const std::string& path);
+// 8-bit sRGB PNG: values clamped to [0,1] and sRGB-encoded (display window ignored).
+void writePNG(const std::string& path, const RGBImage& image);
+// writePNG for paths ending in .png (any case), writeEXR otherwise.
+void writeImage(const std::string& path, const RGBImage& image);
 
 // Writes bytes atomically (temporary file + rename). Throws std::runtime_error naming the file.
 void writeFileAtomically(const std::string& path, const std::string& bytes);

@@ -13,13 +13,15 @@ public:
         static const PluginInfo kInfo{
             PluginCategory::Film,
             "image",
-            "Averages the samples in each pixel and writes an RGB float OpenEXR image.",
+            "Averages the samples in each pixel; writes an RGB float OpenEXR image (or an 8-bit "
+            "sRGB PNG when the file name ends in .png).",
             {{"integer", "xresolution", "640", "image width in pixels"},
              {"integer", "yresolution", "480", "image height in pixels"},
              {"float", "cropwindow", "0 1 0 1",
               "xmin xmax ymin ymax, fractions of the image to render"},
-             {"string", "filename", "pbrt.exr", "output path (relative to the working "
-                                                "directory); a sequence inserts .<frame>"},
+             {"string", "filename", "pbrt.exr",
+              "output path (relative to the working directory); .png writes PNG; a "
+              "sequence inserts .<frame> before the extension"},
              {"integer", "writefrequency", "", "pbrt-v2 progressive writes; ignored"},
              {"bool", "premultiplyalpha", "", "pbrt-v2; ignored (no alpha channel)"},
              {"bool", "display", "", "pbrt-v2 display window; ignored"}},
@@ -100,7 +102,7 @@ private:
             for (size_t i = 0; i < sum_.size(); ++i)
                 image.pixels[i] =
                     count_[i] > 0 ? glm::vec3(sum_[i] / count_[i]) : glm::vec3(0.0f);
-            writeEXR(path_, image);
+            writeImage(path_, image);
             return {path_};
         }
 
