@@ -30,3 +30,14 @@ target_compile_definitions(pipeline_tests PRIVATE
 # The tests load the real plugins and the test modules at run time.
 add_dependencies(pipeline_tests test_plugins pbrt_all_plugins)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
+
+# A plugin built outside the tree against the installed package, loaded into installed pbrt.
+add_test(NAME external_plugin
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/external_plugin/run_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(external_plugin PROPERTIES TIMEOUT 300)
+
+# The command line, through the real executable.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py)
+set_tests_properties(cli PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")

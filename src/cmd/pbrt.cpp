@@ -29,7 +29,7 @@ time. Several files are read in order as one scene.
 
 options:
   --help              show this help and exit
-  --version           print the version and plugin ABI and exit
+  --version           print the version, plugin ABI and plugin directories
   --check             parse, load and validate everything, but do not render
   --list-plugins      list the plugins found on the plugin path
   --describe NAME     print a plugin's parameters and requirements
@@ -62,7 +62,9 @@ Options parseArguments(int argc, char** argv) {
             std::exit(0);
         } else if (a == "--version") {
             std::cout << "pbrt " << PBRT_VERSION_STRING << " (plugin ABI " << PBRT_PLUGIN_ABI
-                      << ")\n";
+                      << ")\nplugin directories:\n";
+            for (const std::string& dir : pbrt::PluginRegistry::defaultDirectories())
+                std::cout << "  " << dir << "\n";
             std::exit(0);
         } else if (a == "--check") {
             o.check = true;
