@@ -83,8 +83,8 @@ Options parseArguments(int argc, char** argv) {
             char* end = nullptr;
             long n = std::strtol(v.c_str(), &end, 10);
             if (v.empty() || *end != 0 || n < 1 || n > 4096)
-                throw pbrt::UsageError("--threads needs a whole number from 1 to 4096, not '" +
-                                       v + "'");
+                throw pbrt::UsageError("--threads needs a whole number from 1 to 4096, not '" + v +
+                                       "'");
             o.threads = static_cast<int>(n);
         } else if (a.size() > 1 && a[0] == '-') {
             throw pbrt::UsageError("unknown option '" + a + "'");
@@ -162,9 +162,8 @@ int main(int argc, char** argv) {
             if (!options.quiet) {
                 const pbrt::Geometry& g = loaded.scene->geometry();
                 std::cout << "pbrt: " << options.scenes.back() << ": OK (" << g.meshes.size()
-                          << " meshes, " << g.triangleCount() << " triangles, "
-                          << g.quadrics.size() << " exact quadrics, "
-                          << diagnostics.warningCount() << " warnings)\n";
+                          << " meshes, " << g.triangleCount() << " triangles, " << g.quadrics.size()
+                          << " exact quadrics, " << diagnostics.warningCount() << " warnings)\n";
             }
         } else {
             pbrt::RenderJob job{*loaded.scene,         *loaded.sampler, *loaded.camera,

@@ -24,8 +24,10 @@ std::string describePlugin(const PluginInfo& info) {
         out << "\n  parameters:\n";
         for (const ParamSpec& p : info.params) {
             out << "    \"" << p.type << " " << p.name << "\"";
-            if (p.required) out << "  (required)";
-            else if (!p.defaultValue.empty()) out << "  default " << p.defaultValue;
+            if (p.required)
+                out << "  (required)";
+            else if (!p.defaultValue.empty())
+                out << "  default " << p.defaultValue;
             out << "\n        " << p.description << "\n";
         }
     }
@@ -70,13 +72,15 @@ std::string pluginReferenceMarkdown(const std::vector<const PluginInfo*>& plugin
                 out << "\n| parameter | default | meaning |\n|---|---|---|\n";
                 for (const ParamSpec& s : p->params)
                     out << "| `" << s.type << " " << s.name << "` | "
-                        << (s.required ? "required" : s.defaultValue.empty() ? "—" : s.defaultValue)
+                        << (s.required               ? "required"
+                            : s.defaultValue.empty() ? "—"
+                                                     : s.defaultValue)
                         << " | " << s.description << " |\n";
             }
             if (!p->provides.empty()) out << "\nProvides: " << joined(p->provides) << ".\n";
             for (const Requirement& r : p->requirements)
-                out << "\nRequires a " << categoryNoun(r.category) << " providing `"
-                    << r.capability << "` (" << r.advice << ").\n";
+                out << "\nRequires a " << categoryNoun(r.category) << " providing `" << r.capability
+                    << "` (" << r.advice << ").\n";
         }
     }
     return out.str();

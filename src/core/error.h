@@ -29,12 +29,12 @@ struct SourceFile {
 
 // Interns SourceFile objects; never frees them (locations may outlive the parse).
 class SourceRegistry {
-public:
+  public:
     static SourceRegistry& instance();
     // Registers text under path and returns the stable SourceFile.
     const SourceFile* add(std::string path, std::string text);
 
-private:
+  private:
     std::mutex mutex_;
     std::vector<std::unique_ptr<SourceFile>> files_;
 };
@@ -60,22 +60,21 @@ std::string formatDiagnostic(Severity severity, const SourceLocation& loc,
 
 // A scene error: bad input that stops loading. what() is the fully formatted message.
 class SceneError : public std::runtime_error {
-public:
+  public:
     SceneError(const SourceLocation& loc, const std::string& message);
     // With the text already formatted (several errors reported at once).
-    SceneError(const SourceLocation& loc, const std::string& message,
-               const std::string& formatted);
+    SceneError(const SourceLocation& loc, const std::string& message, const std::string& formatted);
     const SourceLocation& location() const { return location_; }
     const std::string& message() const { return message_; }
 
-private:
+  private:
     SourceLocation location_;
     std::string message_;
 };
 
 // A usage error (bad command line): exit status 2.
 class UsageError : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
@@ -84,7 +83,7 @@ public:
 
 // Collects warnings. Thread-safe. By default prints each to stderr as it arrives.
 class Diagnostics {
-public:
+  public:
     using Sink = std::function<void(const std::string& formatted)>;
 
     Diagnostics();
@@ -92,8 +91,7 @@ public:
 
     void warning(const SourceLocation& loc, const std::string& message);
     // Warns only the first time `key` is seen (e.g. "material:plastic").
-    void warningOnce(const std::string& key, const SourceLocation& loc,
-                     const std::string& message);
+    void warningOnce(const std::string& key, const SourceLocation& loc, const std::string& message);
 
     void setQuiet(bool quiet) { quiet_ = quiet; }
     size_t warningCount() const;
@@ -102,7 +100,7 @@ public:
     // Formatted messages, in order, for tests.
     std::vector<std::string> formattedWarnings() const;
 
-private:
+  private:
     mutable std::mutex mutex_;
     Sink sink_;
     bool quiet_ = false;

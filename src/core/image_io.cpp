@@ -9,12 +9,12 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <ImathBox.h>
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
-#include <ImathBox.h>
 #include <png.h>
 
 #include <algorithm>
@@ -58,9 +58,9 @@ void writeEXR(const std::string& path, const RGBImage& image) {
         int displayWidth = image.displayWidth > 0 ? image.displayWidth : image.width;
         int displayHeight = image.displayHeight > 0 ? image.displayHeight : image.height;
         Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(displayWidth - 1, displayHeight - 1));
-        Imath::Box2i data(Imath::V2i(image.xOffset, image.yOffset),
-                          Imath::V2i(image.xOffset + image.width - 1,
-                                     image.yOffset + image.height - 1));
+        Imath::Box2i data(
+            Imath::V2i(image.xOffset, image.yOffset),
+            Imath::V2i(image.xOffset + image.width - 1, image.yOffset + image.height - 1));
         Imf::Header header(display, data);
         header.channels().insert("R", Imf::Channel(Imf::FLOAT));
         header.channels().insert("G", Imf::Channel(Imf::FLOAT));
@@ -98,10 +98,10 @@ RGBImage readEXR(const std::string& path) {
         image.displayWidth = display.max.x - display.min.x + 1;
         image.displayHeight = display.max.y - display.min.y + 1;
         image.pixels.assign(static_cast<size_t>(image.width) * image.height, glm::vec3(0));
-        char* base = reinterpret_cast<char*>(image.pixels.data()) -
-                     (static_cast<ptrdiff_t>(dw.min.x) +
-                      static_cast<ptrdiff_t>(dw.min.y) * image.width) *
-                         static_cast<ptrdiff_t>(sizeof(glm::vec3));
+        char* base =
+            reinterpret_cast<char*>(image.pixels.data()) -
+            (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * image.width) *
+                static_cast<ptrdiff_t>(sizeof(glm::vec3));
         size_t xStride = sizeof(glm::vec3), yStride = sizeof(glm::vec3) * image.width;
         Imf::FrameBuffer frame;
         const char* names[3] = {"R", "G", "B"};
@@ -136,8 +136,8 @@ bool encodePNG(FILE* file, const RGBImage& image, std::vector<uint8_t>& row) {
     }
     png_init_io(png, file);
     png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
-                 static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+                 static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     png_write_info(png, info);
     for (int y = 0; y < image.height; ++y) {

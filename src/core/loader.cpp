@@ -73,19 +73,25 @@ const char* standInFor(PluginCategory category, const std::string& name) {
 
 const PluginSpec& specOf(const SceneDescription& d, PluginCategory category) {
     switch (category) {
-        case PluginCategory::Sampler: return d.sampler;
-        case PluginCategory::Camera: return d.camera;
-        case PluginCategory::Integrator: return d.surfaceIntegrator;
-        case PluginCategory::Film: return d.film;
-        case PluginCategory::Renderer: return d.renderer;
-        case PluginCategory::Accelerator: return d.accelerator;
+        case PluginCategory::Sampler:
+            return d.sampler;
+        case PluginCategory::Camera:
+            return d.camera;
+        case PluginCategory::Integrator:
+            return d.surfaceIntegrator;
+        case PluginCategory::Film:
+            return d.film;
+        case PluginCategory::Renderer:
+            return d.renderer;
+        case PluginCategory::Accelerator:
+            return d.accelerator;
     }
     return d.film;
 }
 
 // Resolves the name, opens the module. Errors carry the directive's location.
-ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category,
-                       PluginRegistry& registry, Diagnostics& diag) {
+ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category, PluginRegistry& registry,
+                       Diagnostics& diag) {
     const PluginSpec& spec = specOf(d, category);
     ResolvedPlugin r;
     r.category = category;
@@ -105,14 +111,12 @@ ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category,
                 // A name of another category written in the wrong directive?
                 for (PluginCategory other : kAllCategories) {
                     if (other == category) continue;
-                    if (!registry.findModule(other, r.name).empty() ||
-                        standInFor(other, r.name)) {
-                        throwSceneError(where, "'" + r.name + "' is a " + categoryNoun(other) +
-                                                   ", not a " + categoryNoun(category) +
-                                                   ": name it with the " +
-                                                   categoryDirective(other) + " directive (" +
-                                                   categoryDirective(other) + " \"" + r.name +
-                                                   "\")");
+                    if (!registry.findModule(other, r.name).empty() || standInFor(other, r.name)) {
+                        throwSceneError(
+                            where, "'" + r.name + "' is a " + categoryNoun(other) + ", not a " +
+                                       categoryNoun(category) + ": name it with the " +
+                                       categoryDirective(other) + " directive (" +
+                                       categoryDirective(other) + " \"" + r.name + "\")");
                     }
                 }
             }
@@ -144,8 +148,8 @@ std::unique_ptr<T> create(const ResolvedPlugin& r, const CreateContext& context,
 void warnDescriptions(const SceneDescription& d, const ResolvedPlugin& integrator,
                       Diagnostics& diag) {
     if (integrator.module->info->providesCapability("shading")) return;
-    const std::string why = "kept as a description: surface integrator '" + integrator.name +
-                            "' does not shade";
+    const std::string why =
+        "kept as a description: surface integrator '" + integrator.name + "' does not shade";
     for (const MaterialDesc& m : d.materials)
         if (!m.type.empty() && m.type != "none" && m.type != "interface")
             diag.warningOnce("material:" + m.type, m.location,
@@ -160,8 +164,9 @@ void warnDescriptions(const SceneDescription& d, const ResolvedPlugin& integrato
                          "area light '" + l.type + "' is " + why);
     for (const MediumDesc& m : d.media)
         diag.warningOnce("medium:" + m.type, m.location,
-                         "medium '" + m.type + "' is kept as a description: volumes are not "
-                         "simulated");
+                         "medium '" + m.type +
+                             "' is kept as a description: volumes are not "
+                             "simulated");
     if (d.volumeIntegrator.given())
         diag.warning(d.volumeIntegrator.location,
                      "volume integrator '" + d.volumeIntegrator.name +
@@ -175,9 +180,9 @@ void warnDescriptions(const SceneDescription& d, const ResolvedPlugin& integrato
 void warnUnusedShapeParameters(const SceneDescription& d, Diagnostics& diag) {
     auto check = [&](const ShapeDesc& s) {
         for (const Param* p : s.params.unused())
-            diag.warningOnce("unused:" + p->location.str() + p->name, p->location,
-                             "parameter '" + p->declaration() + "' is not used by shape '" +
-                                 s.type + "'");
+            diag.warningOnce(
+                "unused:" + p->location.str() + p->name, p->location,
+                "parameter '" + p->declaration() + "' is not used by shape '" + s.type + "'");
     };
     for (const ShapeDesc& s : d.shapes) check(s);
     for (const auto& [name, shapes] : d.objects)
@@ -188,12 +193,18 @@ void warnUnusedShapeParameters(const SceneDescription& d, Diagnostics& diag) {
 
 const char* defaultPluginName(PluginCategory category) {
     switch (category) {
-        case PluginCategory::Sampler: return "stratified";
-        case PluginCategory::Camera: return "perspective";
-        case PluginCategory::Integrator: return "visibility";
-        case PluginCategory::Film: return "image";
-        case PluginCategory::Renderer: return "still_renderer";
-        case PluginCategory::Accelerator: return "embree";
+        case PluginCategory::Sampler:
+            return "stratified";
+        case PluginCategory::Camera:
+            return "perspective";
+        case PluginCategory::Integrator:
+            return "visibility";
+        case PluginCategory::Film:
+            return "image";
+        case PluginCategory::Renderer:
+            return "still_renderer";
+        case PluginCategory::Accelerator:
+            return "embree";
     }
     return "";
 }
@@ -229,9 +240,9 @@ void checkParameters(const ParamSet& params, const PluginInfo& info,
     }
     for (const ParamSpec& s : info.params)
         if (s.required && !params.has(s.name))
-            throwSceneError(directive, std::string(categoryNoun(info.category)) + " '" +
-                                           info.name + "' needs parameter '" + s.type + " " +
-                                           s.name + "' (" + s.description + ")");
+            throwSceneError(directive, std::string(categoryNoun(info.category)) + " '" + info.name +
+                                           "' needs parameter '" + s.type + " " + s.name + "' (" +
+                                           s.description + ")");
 }
 
 std::vector<std::string> compatibilityConflicts(const std::vector<ResolvedPlugin>& plugins) {
@@ -244,25 +255,22 @@ std::vector<std::string> compatibilityConflicts(const std::vector<ResolvedPlugin
             if (!other) continue;  // category not loaded (e.g. no accelerator without rays)
             if (other->module->info->providesCapability(req.capability)) continue;
             std::string message = std::string(categoryNoun(r.category)) + " '" + r.name +
-                                  "' needs a " + categoryNoun(req.category) +
-                                  " that provides '" + req.capability + "', but " +
-                                  categoryNoun(req.category) + " '" + other->name +
-                                  "' does not; " + req.advice;
-            SourceLocation where = r.spec ? r.spec->location
-                                          : (other->spec ? other->spec->location
-                                                         : SourceLocation{});
+                                  "' needs a " + categoryNoun(req.category) + " that provides '" +
+                                  req.capability + "', but " + categoryNoun(req.category) + " '" +
+                                  other->name + "' does not; " + req.advice;
+            SourceLocation where = r.spec
+                                       ? r.spec->location
+                                       : (other->spec ? other->spec->location : SourceLocation{});
             conflicts.push_back(formatDiagnostic(Severity::Error, where, message));
         }
     }
     return conflicts;
 }
 
-LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry,
-                      Diagnostics& diag) {
+LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry, Diagnostics& diag) {
     LoadedScene out;
-    for (PluginCategory c : {PluginCategory::Film, PluginCategory::Sampler,
-                             PluginCategory::Camera, PluginCategory::Integrator,
-                             PluginCategory::Renderer})
+    for (PluginCategory c : {PluginCategory::Film, PluginCategory::Sampler, PluginCategory::Camera,
+                             PluginCategory::Integrator, PluginCategory::Renderer})
         out.resolved.push_back(resolve(d, c, registry, diag));
 
     // The accelerator is opened only if the scene names one or the integrator traces rays.

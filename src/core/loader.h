@@ -20,8 +20,8 @@ namespace pbrt {
 
 struct ResolvedPlugin {
     PluginCategory category;
-    std::string name;               // the module's name (after stand-in mapping)
-    std::string writtenName;        // as written in the scene ("" if defaulted)
+    std::string name;                  // the module's name (after stand-in mapping)
+    std::string writtenName;           // as written in the scene ("" if defaulted)
     const PluginSpec* spec = nullptr;  // the directive, or nullptr if defaulted
     const LoadedModule* module = nullptr;
 };

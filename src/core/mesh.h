@@ -60,17 +60,17 @@ struct Quadric {
     enum class Kind { Sphere, Disk } kind = Kind::Sphere;
     ShapeOrigin origin;
     double radius = 1;
-    double zMin = -1, zMax = 1;     // sphere
-    double phiMax = 2 * M_PI;       // radians
-    double height = 0;              // disk
-    double innerRadius = 0;         // disk
+    double zMin = -1, zMax = 1;  // sphere
+    double phiMax = 2 * M_PI;    // radians
+    double height = 0;           // disk
+    double innerRadius = 0;      // disk
     Mat4 objectToWorld{1.0}, worldToObject{1.0};
-    int mesh = -1;                  // index of its tessellation in Geometry::meshes
+    int mesh = -1;  // index of its tessellation in Geometry::meshes
 
     // Nearest hit with tMin < t < tMax along a world-space ray, in double precision.
     // Returns false if none.
-    bool intersect(const glm::dvec3& origin, const glm::dvec3& direction, double tMin,
-                   double tMax, double* tHit) const;
+    bool intersect(const glm::dvec3& origin, const glm::dvec3& direction, double tMin, double tMax,
+                   double* tHit) const;
     Bounds3 worldBounds() const;
 };
 

@@ -10,15 +10,24 @@ struct TypeEntry {
     ParamType type;
 };
 constexpr TypeEntry kTypeNames[] = {
-    {"integer", ParamType::Integer}, {"float", ParamType::Float},
-    {"bool", ParamType::Bool},       {"string", ParamType::String},
-    {"texture", ParamType::Texture}, {"point2", ParamType::Point2},
-    {"point", ParamType::Point3},    {"point3", ParamType::Point3},
-    {"vector2", ParamType::Vector2}, {"vector", ParamType::Vector3},
-    {"vector3", ParamType::Vector3}, {"normal", ParamType::Normal3},
-    {"normal3", ParamType::Normal3}, {"color", ParamType::RGB},
-    {"rgb", ParamType::RGB},         {"xyz", ParamType::XYZ},
-    {"blackbody", ParamType::Blackbody}, {"spectrum", ParamType::Spectrum},
+    {"integer", ParamType::Integer},
+    {"float", ParamType::Float},
+    {"bool", ParamType::Bool},
+    {"string", ParamType::String},
+    {"texture", ParamType::Texture},
+    {"point2", ParamType::Point2},
+    {"point", ParamType::Point3},
+    {"point3", ParamType::Point3},
+    {"vector2", ParamType::Vector2},
+    {"vector", ParamType::Vector3},
+    {"vector3", ParamType::Vector3},
+    {"normal", ParamType::Normal3},
+    {"normal3", ParamType::Normal3},
+    {"color", ParamType::RGB},
+    {"rgb", ParamType::RGB},
+    {"xyz", ParamType::XYZ},
+    {"blackbody", ParamType::Blackbody},
+    {"spectrum", ParamType::Spectrum},
 };
 }  // namespace
 
@@ -30,20 +39,34 @@ std::optional<ParamType> parseParamType(std::string_view name) {
 
 const char* paramTypeName(ParamType type) {
     switch (type) {
-        case ParamType::Integer: return "integer";
-        case ParamType::Float: return "float";
-        case ParamType::Bool: return "bool";
-        case ParamType::String: return "string";
-        case ParamType::Texture: return "texture";
-        case ParamType::Point2: return "point2";
-        case ParamType::Point3: return "point3";
-        case ParamType::Vector2: return "vector2";
-        case ParamType::Vector3: return "vector3";
-        case ParamType::Normal3: return "normal3";
-        case ParamType::RGB: return "rgb";
-        case ParamType::XYZ: return "xyz";
-        case ParamType::Blackbody: return "blackbody";
-        case ParamType::Spectrum: return "spectrum";
+        case ParamType::Integer:
+            return "integer";
+        case ParamType::Float:
+            return "float";
+        case ParamType::Bool:
+            return "bool";
+        case ParamType::String:
+            return "string";
+        case ParamType::Texture:
+            return "texture";
+        case ParamType::Point2:
+            return "point2";
+        case ParamType::Point3:
+            return "point3";
+        case ParamType::Vector2:
+            return "vector2";
+        case ParamType::Vector3:
+            return "vector3";
+        case ParamType::Normal3:
+            return "normal3";
+        case ParamType::RGB:
+            return "rgb";
+        case ParamType::XYZ:
+            return "xyz";
+        case ParamType::Blackbody:
+            return "blackbody";
+        case ParamType::Spectrum:
+            return "spectrum";
     }
     return "?";
 }
@@ -53,17 +76,21 @@ int paramTypeArity(ParamType type) {
         case ParamType::Integer:
         case ParamType::Float:
         case ParamType::Blackbody:
-        case ParamType::Spectrum: return 1;
+        case ParamType::Spectrum:
+            return 1;
         case ParamType::Point2:
-        case ParamType::Vector2: return 2;
+        case ParamType::Vector2:
+            return 2;
         case ParamType::Point3:
         case ParamType::Vector3:
         case ParamType::Normal3:
         case ParamType::RGB:
-        case ParamType::XYZ: return 3;
+        case ParamType::XYZ:
+            return 3;
         case ParamType::Bool:
         case ParamType::String:
-        case ParamType::Texture: return 0;
+        case ParamType::Texture:
+            return 0;
     }
     return 0;
 }
@@ -116,8 +143,8 @@ const Param& ParamSet::require(std::string_view name,
 namespace {
 void requireSingle(const Param& p, size_t count) {
     if (count != 1)
-        throwSceneError(p.location, "parameter '" + p.declaration() + "' needs exactly one value, got " +
-                                        std::to_string(count));
+        throwSceneError(p.location, "parameter '" + p.declaration() +
+                                        "' needs exactly one value, got " + std::to_string(count));
 }
 }  // namespace
 

@@ -60,7 +60,7 @@ struct Param {
 };
 
 class ParamSet {
-public:
+  public:
     // Adds a parameter; one of the same name replaces the earlier one (later wins, as in pbrt).
     void add(Param param);
     // Adds every parameter of `defaults` whose name is not already present (for Attribute).
@@ -97,7 +97,7 @@ public:
     // Parameters nothing has read yet.
     std::vector<const Param*> unused() const;
 
-private:
+  private:
     const Param& require(std::string_view name, std::initializer_list<ParamType> types) const;
     std::vector<Param> params_;
 };

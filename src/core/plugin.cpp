@@ -11,12 +11,18 @@ FilmFrame::~FilmFrame() = default;
 
 const char* categoryName(PluginCategory category) {
     switch (category) {
-        case PluginCategory::Sampler: return "sampler";
-        case PluginCategory::Camera: return "camera";
-        case PluginCategory::Integrator: return "integrator";
-        case PluginCategory::Film: return "film";
-        case PluginCategory::Renderer: return "renderer";
-        case PluginCategory::Accelerator: return "accelerator";
+        case PluginCategory::Sampler:
+            return "sampler";
+        case PluginCategory::Camera:
+            return "camera";
+        case PluginCategory::Integrator:
+            return "integrator";
+        case PluginCategory::Film:
+            return "film";
+        case PluginCategory::Renderer:
+            return "renderer";
+        case PluginCategory::Accelerator:
+            return "accelerator";
     }
     return "?";
 }
@@ -27,12 +33,18 @@ const char* categoryNoun(PluginCategory category) {
 
 const char* categoryDirective(PluginCategory category) {
     switch (category) {
-        case PluginCategory::Sampler: return "Sampler";
-        case PluginCategory::Camera: return "Camera";
-        case PluginCategory::Integrator: return "SurfaceIntegrator";
-        case PluginCategory::Film: return "Film";
-        case PluginCategory::Renderer: return "Renderer";
-        case PluginCategory::Accelerator: return "Accelerator";
+        case PluginCategory::Sampler:
+            return "Sampler";
+        case PluginCategory::Camera:
+            return "Camera";
+        case PluginCategory::Integrator:
+            return "SurfaceIntegrator";
+        case PluginCategory::Film:
+            return "Film";
+        case PluginCategory::Renderer:
+            return "Renderer";
+        case PluginCategory::Accelerator:
+            return "Accelerator";
     }
     return "?";
 }
@@ -62,8 +74,8 @@ PluginParams::PluginParams(const ParamSet& set, const PluginInfo& info,
 const ParamSpec& PluginParams::spec(std::string_view name) const {
     const ParamSpec* s = info_.findParam(name);
     if (!s)
-        throw std::logic_error("plugin '" + info_.name + "' reads parameter '" +
-                               std::string(name) + "' that its table does not declare");
+        throw std::logic_error("plugin '" + info_.name + "' reads parameter '" + std::string(name) +
+                               "' that its table does not declare");
     return *s;
 }
 

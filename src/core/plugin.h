@@ -47,7 +47,7 @@ std::optional<PluginCategory> parseCategory(std::string_view name);
 
 // One row of a plugin's parameter table.
 struct ParamSpec {
-    std::string type;          // canonical type name: "integer", "float", "string", "point3", ...
+    std::string type;  // canonical type name: "integer", "float", "string", "point3", ...
     std::string name;
     std::string defaultValue;  // as text ("640", "0 1 0 1", "true"); "" = none
     std::string description;
@@ -78,7 +78,7 @@ struct PluginInfo {
 // default is written once. Asking for a name that is not in the table is a programming error
 // (std::logic_error).
 class PluginParams {
-public:
+  public:
     PluginParams(const ParamSet& set, const PluginInfo& info, const SourceLocation& directive);
 
     int getInt(std::string_view name) const;
@@ -98,7 +98,7 @@ public:
     const SourceLocation& directiveLocation() const { return directive_; }
     const PluginInfo& info() const { return info_; }
 
-private:
+  private:
     const ParamSpec& spec(std::string_view name) const;
     const ParamSet& set_;
     const PluginInfo& info_;
@@ -150,12 +150,12 @@ struct ValueBlock {
 // Interfaces. Every plugin derives from one of these.
 
 class Plugin {
-public:
+  public:
     virtual ~Plugin();
 };
 
 class Sampler : public Plugin {
-public:
+  public:
     // Called once before rendering, with the film's pixel grid.
     virtual void configure(const ImageGeometry& film) = 0;
     virtual int blockCount() const = 0;
@@ -165,14 +165,14 @@ public:
 };
 
 class Camera : public Plugin {
-public:
+  public:
     // Rays in world space for every sample of the block, placed by frame.cameraToWorld.
     virtual void generateRays(const FrameContext& frame, const SampleBlock& block,
                               RayBlock& out) const = 0;
 };
 
 class SurfaceIntegrator : public Plugin {
-public:
+  public:
     // Whether evaluate() traces rays (so the accelerator must be built).
     virtual bool needsRayQueries() const { return true; }
     // Per frame, before its blocks (the seed's preProcess).
@@ -184,7 +184,7 @@ public:
 
 // The accumulation of one frame; blocks arrive concurrently (disjoint pixels).
 class FilmFrame {
-public:
+  public:
     virtual ~FilmFrame();
     virtual void addBlock(const SampleBlock& block, const ValueBlock& values) = 0;
     // Writes the frame; returns the paths written (none for film_noop).
@@ -192,7 +192,7 @@ public:
 };
 
 class Film : public Plugin {
-public:
+  public:
     virtual ImageGeometry geometry() const = 0;
     virtual std::unique_ptr<FilmFrame> beginFrame(const FrameContext& frame) const = 0;
 };
@@ -205,7 +205,7 @@ struct Hit {
 };
 
 class Accelerator : public Plugin {
-public:
+  public:
     virtual void build(const Geometry& geometry) = 0;
     // blocked[i] = 1 if anything lies on rays[i] within (tMin, tMax). Thread-safe.
     virtual void occluded(const Ray* rays, size_t count, uint8_t* blocked) const = 0;
@@ -215,7 +215,7 @@ public:
 
 struct RenderJob;
 class Renderer : public Plugin {
-public:
+  public:
     virtual void render(RenderJob& job) = 0;
 };
 
@@ -223,8 +223,8 @@ public:
 struct CreateContext {
     Diagnostics& diagnostics;
     const SceneDescription& scene;
-    ImageGeometry film;        // for cameras and samplers (valid once the film exists)
-    Mat4 cameraToWorld{1.0};   // for cameras
+    ImageGeometry film;       // for cameras and samplers (valid once the film exists)
+    Mat4 cameraToWorld{1.0};  // for cameras
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -246,15 +246,13 @@ struct PluginManifest {
 
 // Exports a plugin class with `static const PluginInfo& info()` and
 // `static std::unique_ptr<Class> create(const PluginParams&, const CreateContext&)`.
-#define PBRT_REGISTER_PLUGIN(Class)                                                         \
-    PBRT_PLUGIN_EXPORT const ::pbrt::PluginManifest* pbrt_plugin_manifest() {              \
-        static const ::pbrt::PluginManifest manifest = {                                    \
-            PBRT_PLUGIN_ABI, PBRT_VERSION_STRING, &Class::info,                             \
-            [](const ::pbrt::PluginParams& p,                                               \
-               const ::pbrt::CreateContext& c) -> std::unique_ptr<::pbrt::Plugin> {         \
-                return Class::create(p, c);                                                 \
-            }};                                                                             \
-        return &manifest;                                                                   \
+#define PBRT_REGISTER_PLUGIN(Class)                                                  \
+    PBRT_PLUGIN_EXPORT const ::pbrt::PluginManifest* pbrt_plugin_manifest() {        \
+        static const ::pbrt::PluginManifest manifest = {                             \
+            PBRT_PLUGIN_ABI, PBRT_VERSION_STRING, &Class::info,                      \
+            [](const ::pbrt::PluginParams& p, const ::pbrt::CreateContext& c)        \
+                -> std::unique_ptr<::pbrt::Plugin> { return Class::create(p, c); }}; \
+        return &manifest;                                                            \
     }
 
 }  // namespace pbrt

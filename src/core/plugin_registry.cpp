@@ -68,7 +68,9 @@ PluginRegistry::PluginRegistry(std::vector<std::string> directories)
 
 bool PluginRegistry::isValidName(std::string_view name) {
     if (name.empty() || name.size() > 64) return false;
-    auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
+    auto alpha = [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+    };
     if (!alpha(name[0])) return false;
     for (char c : name)
         if (!alpha(c) && !(c >= '0' && c <= '9')) return false;
@@ -127,7 +129,8 @@ const LoadedModule& PluginRegistry::load(PluginCategory category, const std::str
     if (path.empty()) {
         std::string message = "unknown " + std::string(categoryNoun(category)) + " '" + name + "'";
         std::vector<std::string> close = closestNames(name, namesIn(category));
-        if (!close.empty()) message += "; did you mean " + quotedList(close) + "?";
+        if (!close.empty())
+            message += "; did you mean " + quotedList(close) + "?";
         else {
             std::vector<std::string> all = namesIn(category);
             if (!all.empty()) message += "; known: " + quotedList(all, " and ");
@@ -151,8 +154,8 @@ const LoadedModule& PluginRegistry::open(PluginCategory category, const std::str
     auto manifestFunction =
         reinterpret_cast<ManifestFunction>(dlsym(handle, PBRT_PLUGIN_MANIFEST_SYMBOL));
     if (!manifestFunction)
-        throw PluginError("'" + path + "' is not a pbrt plugin (no " +
-                          PBRT_PLUGIN_MANIFEST_SYMBOL + " symbol)");
+        throw PluginError("'" + path + "' is not a pbrt plugin (no " + PBRT_PLUGIN_MANIFEST_SYMBOL +
+                          " symbol)");
     const PluginManifest* manifest = manifestFunction();
     if (!manifest) throw PluginError("'" + path + "' returned no plugin manifest");
     const char* pluginVersion = manifest->coreVersion ? manifest->coreVersion : "(none)";
@@ -165,9 +168,8 @@ const LoadedModule& PluginRegistry::open(PluginCategory category, const std::str
     }
     const PluginInfo& info = manifest->info();
     if (info.category != category || info.name != name)
-        throw PluginError("module '" + path + "' declares " + categoryNoun(info.category) +
-                          " '" + info.name + "', not " + categoryNoun(category) + " '" + name +
-                          "'");
+        throw PluginError("module '" + path + "' declares " + categoryNoun(info.category) + " '" +
+                          info.name + "', not " + categoryNoun(category) + " '" + name + "'");
     Stats::instance().addPluginLoaded(name);
     LoadedModule& entry = loaded_[path];
     entry.path = path;

@@ -19,7 +19,7 @@ namespace pbrt {
 
 // Why a module could not be found or opened; the scene loader adds the directive's location.
 class PluginError : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
@@ -36,7 +36,7 @@ struct LoadedModule {
 };
 
 class PluginRegistry {
-public:
+  public:
     // The core's plugin directory followed by PBRT_PLUGIN_PATH (colon-separated).
     static std::vector<std::string> defaultDirectories();
     // The directory beside the core library: <libdir>/pbrt/plugins.
@@ -60,7 +60,7 @@ public:
     // Opens the module (once) and checks its manifest. Throws PluginError.
     const LoadedModule& load(PluginCategory category, const std::string& name);
 
-private:
+  private:
     const LoadedModule& open(PluginCategory category, const std::string& name,
                              const std::string& path);
     std::vector<std::string> directories_;

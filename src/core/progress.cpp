@@ -7,7 +7,9 @@
 
 namespace pbrt {
 
-bool ProgressReporter::terminalAttached() { return isatty(STDERR_FILENO) == 1; }
+bool ProgressReporter::terminalAttached() {
+    return isatty(STDERR_FILENO) == 1;
+}
 
 ProgressReporter::ProgressReporter(int64_t total, std::string title, bool enabled)
     : total_(total > 0 ? total : 1),
@@ -24,7 +26,9 @@ ProgressReporter::ProgressReporter(int64_t total, std::string title, bool enable
     });
 }
 
-ProgressReporter::~ProgressReporter() { finish(); }
+ProgressReporter::~ProgressReporter() {
+    finish();
+}
 
 void ProgressReporter::finish() {
     if (finished_.exchange(true)) return;

@@ -12,7 +12,7 @@
 namespace pbrt {
 
 class ProgressReporter {
-public:
+  public:
     // enabled = false draws nothing (but still counts).
     ProgressReporter(int64_t total, std::string title, bool enabled);
     ~ProgressReporter();
@@ -26,7 +26,7 @@ public:
     // True if progress should be drawn: stderr is a terminal and the user did not ask for quiet.
     static bool terminalAttached();
 
-private:
+  private:
     void draw(bool final);
     int64_t total_;
     std::string title_;

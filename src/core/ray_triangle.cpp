@@ -5,8 +5,7 @@
 
 namespace pbrt {
 
-WatertightRay::WatertightRay(const Ray& ray)
-    : origin(ray.origin), tMin(ray.tMin), tMax(ray.tMax) {
+WatertightRay::WatertightRay(const Ray& ray) : origin(ray.origin), tMin(ray.tMin), tMax(ray.tMax) {
     glm::vec3 d = ray.direction;
     glm::vec3 ad = glm::abs(d);
     kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);

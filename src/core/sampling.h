@@ -11,7 +11,7 @@ namespace pbrt {
 // PCG32 (O'Neill 2014): small, fast, and reproducible from a (seed, stream) pair, so every
 // block gets its own sequence and results do not depend on the thread count.
 class Rng {
-public:
+  public:
     Rng(uint64_t seed, uint64_t stream) { reseed(seed, stream); }
     void reseed(uint64_t seed, uint64_t stream) {
         state_ = 0;
@@ -30,13 +30,13 @@ public:
     // Uniform in [0, 1).
     float nextFloat() { return static_cast<float>(nextUint() >> 8) * (1.0f / 16777216.0f); }
 
-private:
+  private:
     uint64_t state_ = 0, increment_ = 1;
 };
 
 // The film's pixel bounds cut into square tiles, in scanline order.
 class TileGrid {
-public:
+  public:
     static constexpr int kTileSize = 16;
     void configure(const ImageGeometry& film) {
         film_ = film;
@@ -58,15 +58,15 @@ public:
         return static_cast<int64_t>(film_.x1 - film_.x0) * (film_.y1 - film_.y0);
     }
 
-private:
+  private:
     ImageGeometry film_;
     int tilesX_ = 0, tilesY_ = 0;
 };
 
 // A seed unique to (frame, block).
 inline uint64_t blockSeed(int frame, int block) {
-    uint64_t z = (static_cast<uint64_t>(static_cast<uint32_t>(frame)) << 32) ^
-                 static_cast<uint32_t>(block);
+    uint64_t z =
+        (static_cast<uint64_t>(static_cast<uint32_t>(frame)) << 32) ^ static_cast<uint32_t>(block);
     z += 0x9e3779b97f4a7c15ULL;  // splitmix64 finalizer
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;

@@ -11,7 +11,7 @@
 namespace pbrt {
 
 class Scene {
-public:
+  public:
     // accelerator may be null when nothing will trace rays.
     Scene(Geometry geometry, std::unique_ptr<Accelerator> accelerator);
 
@@ -21,7 +21,7 @@ public:
     const Accelerator& accelerator() const;
     bool acceleratorBuilt() const { return built_; }
 
-private:
+  private:
     Geometry geometry_;
     mutable std::once_flag once_;
     std::unique_ptr<Accelerator> accelerator_;

@@ -17,7 +17,7 @@ namespace pbrt {
 
 // One plugin choice: `Camera "perspective" "float fov" 45` etc.
 struct PluginSpec {
-    std::string name;       // as written; empty if the scene did not name one (use the default)
+    std::string name;  // as written; empty if the scene did not name one (use the default)
     ParamSet params;
     SourceLocation location;  // of the directive
     std::string directive;    // "Camera", "SurfaceIntegrator", "Integrator", ...
@@ -25,7 +25,7 @@ struct PluginSpec {
 };
 
 struct CameraSpec : PluginSpec {
-    Mat4 cameraToWorld{1.0};  // inverse of the CTM at the Camera directive
+    Mat4 cameraToWorld{1.0};     // inverse of the CTM at the Camera directive
     Mat4 cameraToWorldEnd{1.0};  // with ActiveTransform EndTime (motion; not simulated)
 };
 
@@ -48,6 +48,7 @@ struct MaterialDesc {
     std::string name;  // for MakeNamedMaterial; empty for anonymous Material
     ParamSet params;
     SourceLocation location;
+    std::string baseDirectory;  // for file parameters (measured BRDFs)
 };
 
 struct TextureDesc {
@@ -88,11 +89,11 @@ struct SceneDescription {
     PluginSpec sampler, film, surfaceIntegrator, volumeIntegrator, renderer, accelerator,
         pixelFilter;
 
-    std::vector<ShapeDesc> shapes;  // world shapes, in file order
+    std::vector<ShapeDesc> shapes;                          // world shapes, in file order
     std::map<std::string, std::vector<ShapeDesc>> objects;  // ObjectBegin/End, object space
     std::vector<InstanceDesc> instances;
 
-    std::vector<MaterialDesc> materials;   // anonymous and named, in file order
+    std::vector<MaterialDesc> materials;        // anonymous and named, in file order
     std::map<std::string, int> namedMaterials;  // name -> index into materials
     std::vector<TextureDesc> textures;
     std::vector<LightDesc> lights;

@@ -11,7 +11,7 @@
 namespace pbrt {
 
 class Stats {
-public:
+  public:
     static Stats& instance();
 
     std::atomic<int64_t> raysTraced{0};
@@ -33,7 +33,7 @@ public:
     std::string toJson(double seconds) const;
     void reset();
 
-private:
+  private:
     mutable std::mutex mutex_;
     std::vector<std::string> plugins_, filesRead_, filesWritten_;
     std::vector<std::pair<std::string, std::string>> extra_;

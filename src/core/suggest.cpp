@@ -27,7 +27,8 @@ std::vector<std::string> closestNames(std::string_view name,
     std::vector<std::pair<size_t, std::string>> scored;
     for (const std::string& c : candidates) {
         size_t d = editDistance(name, c);
-        bool prefix = c.size() > name.size() && name.size() >= 3 && c.compare(0, name.size(), name) == 0;
+        bool prefix =
+            c.size() > name.size() && name.size() >= 3 && c.compare(0, name.size(), name) == 0;
         if (d <= limit || prefix) scored.emplace_back(prefix ? std::min(d, limit) : d, c);
     }
     std::stable_sort(scored.begin(), scored.end(),

@@ -76,7 +76,9 @@ Vec3 transformPoint(const Mat4& m, const Vec3& p) {
     return Vec3(h) / h.w;
 }
 
-Vec3 transformVector(const Mat4& m, const Vec3& v) { return Vec3(m * glm::dvec4(v, 0.0)); }
+Vec3 transformVector(const Mat4& m, const Vec3& v) {
+    return Vec3(m * glm::dvec4(v, 0.0));
+}
 
 Vec3 transformNormal(const Mat4& inverse, const Vec3& n) {
     return glm::transpose(glm::dmat3(inverse)) * n;
@@ -89,7 +91,9 @@ bool isFinite(const Mat4& m) {
     return true;
 }
 
-bool swapsHandedness(const Mat4& m) { return glm::determinant(glm::dmat3(m)) < 0; }
+bool swapsHandedness(const Mat4& m) {
+    return glm::determinant(glm::dmat3(m)) < 0;
+}
 
 void orthonormalBasis(const Vec3& z, Vec3* x, Vec3* y) {
     double sign = std::copysign(1.0, z.z);

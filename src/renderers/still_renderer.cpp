@@ -7,7 +7,7 @@
 namespace pbrt {
 
 class StillRenderer final : public Renderer {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{PluginCategory::Renderer,
                                       "still_renderer",
@@ -25,9 +25,9 @@ public:
     void render(RenderJob& job) override {
         FrameContext frame;
         frame.cameraToWorld = job.cameraToWorld;
-        ProgressReporter progress(job.sampler.samplesPerFrame(), "Rendering",
-                                  job.options.progress && !job.options.quiet &&
-                                      ProgressReporter::terminalAttached());
+        ProgressReporter progress(
+            job.sampler.samplesPerFrame(), "Rendering",
+            job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
         renderFrame(job, frame, &progress);
         progress.finish();
     }

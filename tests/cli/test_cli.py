@@ -104,7 +104,7 @@ class RealScenes(unittest.TestCase):
             self.assertEqual(r.returncode, 0)
             with open(stats) as f:
                 s = json.load(f)
-            self.assertEqual(s["files_read"][0], scene)
+            self.assertEqual(s["files_read"][0], os.path.normpath(scene))
             self.assertTrue(s["files_read"][1].endswith("geometry/killeroo.pbrt"))
             # A visibility check never opens texture or BRDF files.
             self.assertEqual(len(s["files_read"]), 2)

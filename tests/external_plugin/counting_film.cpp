@@ -9,7 +9,7 @@
 namespace {
 
 class CountingFilm final : public pbrt::Film {
-public:
+  public:
     static const pbrt::PluginInfo& info() {
         static const pbrt::PluginInfo kInfo{
             pbrt::PluginCategory::Film,
@@ -53,7 +53,7 @@ public:
         return f;
     }
 
-private:
+  private:
     pbrt::ImageGeometry g_;
     std::string filename_;
 };

@@ -26,8 +26,15 @@ RGBImage render(const std::string& scene, const std::string& output) {
     SceneDescription d = parseSceneString(scene, "render_test.pbrt", diag, ".");
     PluginRegistry registry;
     LoadedScene loaded = loadScene(d, registry, diag);
-    RenderJob job{*loaded.scene, *loaded.sampler, *loaded.camera, *loaded.integrator,
-                  *loaded.film,  loaded.cameraToWorld, RenderOptions{}, diag, {}};
+    RenderJob job{*loaded.scene,
+                  *loaded.sampler,
+                  *loaded.camera,
+                  *loaded.integrator,
+                  *loaded.film,
+                  loaded.cameraToWorld,
+                  RenderOptions{},
+                  diag,
+                  {}};
     job.options.quiet = true;
     loaded.renderer->render(job);
     EXPECT_EQ(job.filesWritten, std::vector<std::string>{output});
@@ -47,11 +54,15 @@ std::string sceneText(const std::string& accelerator, const std::string& output)
     return "LookAt 0 0 0  0 0 1  0 1 0\n"
            "Camera \"perspective\" \"float fov\" 90\n"
            "Film \"image\" \"integer xresolution\" 64 \"integer yresolution\" 48 "
-           "\"string filename\" \"" + output + "\"\n"
+           "\"string filename\" \"" +
+           output +
+           "\"\n"
            "Sampler \"stratified\" \"integer xsamples\" 1 \"integer ysamples\" 1 "
            "\"bool jitter\" \"false\"\n"
            "SurfaceIntegrator \"visibility\"\n"
-           "Accelerator \"" + accelerator + "\"\n"
+           "Accelerator \"" +
+           accelerator +
+           "\"\n"
            "WorldBegin\n"
            // A sphere of radius 1 centred at (1.5, 0.5, 6).
            "AttributeBegin Translate 1.5 0.5 6 Shape \"sphere\" \"float radius\" 1 AttributeEnd\n"

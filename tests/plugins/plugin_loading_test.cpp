@@ -16,7 +16,9 @@
 namespace pbrt {
 namespace {
 
-std::string testPluginDir() { return PBRT_TEST_PLUGIN_DIR; }
+std::string testPluginDir() {
+    return PBRT_TEST_PLUGIN_DIR;
+}
 
 bool fileExists(const std::string& path) {
     struct stat st;
@@ -85,9 +87,10 @@ TEST(PluginRegistry, UnsafeNamesAreRefusedBeforeAnythingIsOpened) {
     ASSERT_TRUE(fileExists(unsafeDir + "/pbrt_film_evil.so"));
     ASSERT_TRUE(fileExists(unsafeDir + "/evil.so"));
     PluginRegistry registry({PluginRegistry::builtinDirectory()});
-    for (const std::string& name : std::vector<std::string>{"../unsafe_modules/evil", "../../tests/unsafe_modules/evil",
-                             unsafeDir + "/evil.so", unsafeDir + "/pbrt_film_evil", "a/b",
-                             "evil.so", "..", ".", "", "name with space", "x\ny"}) {
+    for (const std::string& name :
+         std::vector<std::string>{"../unsafe_modules/evil", "../../tests/unsafe_modules/evil",
+                                  unsafeDir + "/evil.so", unsafeDir + "/pbrt_film_evil", "a/b",
+                                  "evil.so", "..", ".", "", "name with space", "x\ny"}) {
         EXPECT_FALSE(PluginRegistry::isValidName(name)) << name;
         EXPECT_THROW(registry.load(PluginCategory::Film, name), PluginError) << name;
     }
@@ -104,8 +107,9 @@ TEST(PluginRegistry, SceneNamingAPathLoadsNothing) {
     PluginRegistry registry;
     Diagnostics diag = quietDiagnostics();
     std::string unsafeDir = PBRT_UNSAFE_MODULE_DIR;
-    for (const std::string& film : std::vector<std::string>{"../tests/unsafe_modules/evil", unsafeDir + "/evil.so",
-                             unsafeDir + "/pbrt_film_evil.so"}) {
+    for (const std::string& film :
+         std::vector<std::string>{"../tests/unsafe_modules/evil", unsafeDir + "/evil.so",
+                                  unsafeDir + "/pbrt_film_evil.so"}) {
         try {
             loadText("Film \"" + film + "\"\n" + kWorld, registry, diag);
             FAIL() << "expected SceneError for " << film;
@@ -127,7 +131,8 @@ TEST(PluginRegistry, OtherCoreVersionIsRefusedNamingBothVersions) {
     } catch (const PluginError& e) {
         std::string m = e.what();
         EXPECT_NE(m.find("built against pbrt core 0.0.1-old"), std::string::npos) << m;
-        EXPECT_NE(m.find(std::string("this pbrt is core ") + PBRT_VERSION_STRING), std::string::npos)
+        EXPECT_NE(m.find(std::string("this pbrt is core ") + PBRT_VERSION_STRING),
+                  std::string::npos)
             << m;
         EXPECT_NE(m.find("plugin ABI " + std::to_string(PBRT_PLUGIN_ABI + 7)), std::string::npos)
             << m;
@@ -168,9 +173,9 @@ TEST(Loader, CompatibilityConflictSaysWhatToUseInstead) {
     } catch (const SceneError& e) {
         EXPECT_NE(std::string(e.what()).find("sampler 'stratified' does not"), std::string::npos);
     }
-    LoadedScene ok = loadText(
-        std::string("Camera \"test_needs_special\"\nSampler \"test_special\"\n") + kWorld,
-        registry, diag);
+    LoadedScene ok =
+        loadText(std::string("Camera \"test_needs_special\"\nSampler \"test_special\"\n") + kWorld,
+                 registry, diag);
     EXPECT_NE(ok.camera, nullptr);
 }
 
@@ -246,8 +251,8 @@ TEST(Loader, UnknownParameterIsWarnedWithItsLocation) {
 }
 
 TEST(Loader, RequiredParameterMissingIsAnError) {
-    PluginInfo info{PluginCategory::Film, "needs", "x", {{"string", "filename", "", "output", true}},
-                    {}, {}};
+    PluginInfo info{
+        PluginCategory::Film, "needs", "x", {{"string", "filename", "", "output", true}}, {}, {}};
     Diagnostics diag = quietDiagnostics();
     ParamSet empty;
     EXPECT_THROW(checkParameters(empty, info, SourceLocation{}, diag), SceneError);

@@ -14,7 +14,7 @@
 namespace pbrt {
 
 class EmbreeAccelerator final : public Accelerator {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Accelerator,
@@ -34,12 +34,17 @@ public:
                                                      const CreateContext&) {
         std::string quality = params.getString("quality");
         RTCBuildQuality q;
-        if (quality == "low") q = RTC_BUILD_QUALITY_LOW;
-        else if (quality == "medium") q = RTC_BUILD_QUALITY_MEDIUM;
-        else if (quality == "high") q = RTC_BUILD_QUALITY_HIGH;
+        if (quality == "low")
+            q = RTC_BUILD_QUALITY_LOW;
+        else if (quality == "medium")
+            q = RTC_BUILD_QUALITY_MEDIUM;
+        else if (quality == "high")
+            q = RTC_BUILD_QUALITY_HIGH;
         else
-            params.fail("quality", "'string quality' must be \"low\", \"medium\" or \"high\", "
-                                   "not \"" + quality + "\"");
+            params.fail("quality",
+                        "'string quality' must be \"low\", \"medium\" or \"high\", "
+                        "not \"" +
+                            quality + "\"");
         return std::make_unique<EmbreeAccelerator>(params.getBool("robust"), q,
                                                    params.getBool("exactquadrics"));
     }
@@ -66,12 +71,12 @@ public:
             if (exactQuadrics_ && mesh.analytic >= 0) continue;
             if (mesh.indices.empty()) continue;
             RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-            auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-                g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                mesh.positions.size()));
-            auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-                g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                mesh.triangleCount()));
+            auto* vertices = static_cast<float*>(
+                rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                        3 * sizeof(float), mesh.positions.size()));
+            auto* indices = static_cast<unsigned*>(
+                rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                        3 * sizeof(unsigned), mesh.triangleCount()));
             if (!vertices || !indices) throwPendingError("allocating geometry buffers");
             for (size_t v = 0; v < mesh.positions.size(); ++v) {
                 vertices[3 * v] = mesh.positions[v].x;
@@ -128,7 +133,7 @@ public:
         return true;
     }
 
-private:
+  private:
     struct Target {
         int mesh, quadric;
     };
@@ -184,12 +189,9 @@ private:
         args->bounds_o->upper_z = static_cast<float>(b.upper.z + pad.z);
     }
 
-    static bool quadricHit(const Quadric& q, RTCRayN* ray, unsigned N, unsigned i,
-                           double* t) {
-        glm::dvec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i),
-                     RTCRayN_org_z(ray, N, i));
-        glm::dvec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i),
-                     RTCRayN_dir_z(ray, N, i));
+    static bool quadricHit(const Quadric& q, RTCRayN* ray, unsigned N, unsigned i, double* t) {
+        glm::dvec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
+        glm::dvec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
         return q.intersect(o, d, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t);
     }
 

@@ -8,7 +8,7 @@
 namespace pbrt {
 
 class ObjectListAccelerator final : public Accelerator {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Accelerator,
@@ -39,7 +39,7 @@ public:
 
     bool intersect(const Ray& ray, Hit* hit) const override { return closest(ray, hit, false); }
 
-private:
+  private:
     bool closest(const Ray& ray, Hit* hit, bool anyHit) const {
         WatertightRay wr(ray);
         bool found = false;

@@ -10,7 +10,7 @@
 namespace pbrt {
 
 class EnvironmentCamera final : public Camera {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Camera,
@@ -33,8 +33,10 @@ public:
         params.raw().markUsed("screenwindow");
         std::string mapping = params.getString("mapping");
         if (mapping != "equirect")
-            params.fail("mapping", "camera 'environment' supports only mapping \"equirect\", "
-                                   "not \"" + mapping + "\"");
+            params.fail("mapping",
+                        "camera 'environment' supports only mapping \"equirect\", "
+                        "not \"" +
+                            mapping + "\"");
         return std::make_unique<EnvironmentCamera>(context.film);
     }
 
@@ -54,7 +56,7 @@ public:
         }
     }
 
-private:
+  private:
     ImageGeometry film_;
 };
 

@@ -6,7 +6,7 @@
 namespace pbrt {
 
 class OrthographicCamera final : public Camera {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Camera,
@@ -58,7 +58,7 @@ public:
         }
     }
 
-private:
+  private:
     ScreenWindow window_;
     ImageGeometry film_;
     double lensRadius_, focalDistance_;

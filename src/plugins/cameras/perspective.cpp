@@ -8,7 +8,7 @@
 namespace pbrt {
 
 class PerspectiveCamera final : public Camera {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Camera,
@@ -32,9 +32,9 @@ public:
         double fov = params.getFloat("fov");
         if (!params.has("fov") && params.has("halffov")) fov = 2 * params.getFloat("halffov");
         if (!(fov > 0 && fov < 180))
-            params.fail(params.has("fov") ? "fov" : "halffov",
-                        "field of view must be between 0 and 180 degrees, got " +
-                            std::to_string(fov));
+            params.fail(
+                params.has("fov") ? "fov" : "halffov",
+                "field of view must be between 0 and 180 degrees, got " + std::to_string(fov));
         double lensRadius = params.getFloat("lensradius");
         double focalDistance = params.getFloat("focaldistance");
         if (!(lensRadius >= 0)) params.fail("lensradius", "'float lensradius' must be >= 0");
@@ -73,7 +73,7 @@ public:
         }
     }
 
-private:
+  private:
     ScreenWindow window_;
     ImageGeometry film_;
     double tanHalfFov_, lensRadius_, focalDistance_;

@@ -8,7 +8,7 @@
 namespace pbrt {
 
 class ImageFilm final : public Film {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Film,
@@ -42,8 +42,9 @@ public:
         std::vector<double> crop = params.getFloats("cropwindow");
         if (crop.size() != 4 || !(crop[0] >= 0 && crop[0] < crop[1] && crop[1] <= 1) ||
             !(crop[2] >= 0 && crop[2] < crop[3] && crop[3] <= 1))
-            params.fail("cropwindow", "'float cropwindow' needs 4 values xmin xmax ymin ymax "
-                                      "with 0 <= min < max <= 1");
+            params.fail("cropwindow",
+                        "'float cropwindow' needs 4 values xmin xmax ymin ymax "
+                        "with 0 <= min < max <= 1");
         for (const char* ignored : {"writefrequency", "premultiplyalpha", "display"})
             params.raw().markUsed(ignored);
         std::string filename = params.getString("filename");
@@ -70,9 +71,9 @@ public:
         return std::make_unique<Frame>(geometry_, insertFileSuffix(filename_, frame.fileSuffix));
     }
 
-private:
+  private:
     class Frame final : public FilmFrame {
-    public:
+      public:
         Frame(const ImageGeometry& g, std::string path) : g_(g), path_(std::move(path)) {
             size_t n = static_cast<size_t>(g.x1 - g.x0) * (g.y1 - g.y0);
             sum_.assign(n, glm::dvec3(0.0));
@@ -100,13 +101,12 @@ private:
             image.displayHeight = g_.yResolution;
             image.pixels.resize(sum_.size());
             for (size_t i = 0; i < sum_.size(); ++i)
-                image.pixels[i] =
-                    count_[i] > 0 ? glm::vec3(sum_[i] / count_[i]) : glm::vec3(0.0f);
+                image.pixels[i] = count_[i] > 0 ? glm::vec3(sum_[i] / count_[i]) : glm::vec3(0.0f);
             writeImage(path_, image);
             return {path_};
         }
 
-    private:
+      private:
         ImageGeometry g_;
         std::string path_;
         std::vector<glm::dvec3> sum_;

@@ -12,7 +12,7 @@
 namespace pbrt {
 
 class VisibilityIntegrator final : public SurfaceIntegrator {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Integrator,
@@ -30,8 +30,7 @@ public:
     static std::unique_ptr<VisibilityIntegrator> create(const PluginParams& params,
                                                         const CreateContext&) {
         double maxDistance = params.getFloat("maxdistance");
-        if (!(maxDistance > 0))
-            params.fail("maxdistance", "'float maxdistance' must be positive");
+        if (!(maxDistance > 0)) params.fail("maxdistance", "'float maxdistance' must be positive");
         return std::make_unique<VisibilityIntegrator>(
             static_cast<float>(std::min(maxDistance, 1e30)));
     }
@@ -62,7 +61,7 @@ public:
             out.values[which[k]] = glm::vec3(blocked[k] ? 0.0f : 1.0f);
     }
 
-private:
+  private:
     float maxDistance_;
 };
 

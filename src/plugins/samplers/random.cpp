@@ -6,7 +6,7 @@
 namespace pbrt {
 
 class RandomSampler final : public Sampler {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Sampler,
@@ -19,12 +19,12 @@ public:
         return kInfo;
     }
 
-    static std::unique_ptr<RandomSampler> create(const PluginParams& params,
-                                                 const CreateContext&) {
+    static std::unique_ptr<RandomSampler> create(const PluginParams& params, const CreateContext&) {
         int n = params.getInt("pixelsamples");
         if (n < 1 || n > 1 << 20)
-            params.fail("pixelsamples", "'integer pixelsamples' must be between 1 and 1048576, got " +
-                                            std::to_string(n));
+            params.fail(
+                "pixelsamples",
+                "'integer pixelsamples' must be between 1 and 1048576, got " + std::to_string(n));
         return std::make_unique<RandomSampler>(n);
     }
 
@@ -53,7 +53,7 @@ public:
                 }
     }
 
-private:
+  private:
     int samplesPerPixel_;
     TileGrid tiles_;
 };

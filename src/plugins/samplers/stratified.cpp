@@ -6,7 +6,7 @@
 namespace pbrt {
 
 class StratifiedSampler final : public Sampler {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Sampler,
@@ -15,8 +15,9 @@ public:
             {{"integer", "xsamples", "2", "strata per pixel in x"},
              {"integer", "ysamples", "2", "strata per pixel in y"},
              {"bool", "jitter", "true", "jitter samples within their strata; false = centres"},
-             {"integer", "pixelsamples", "", "ignored (pbrt-v3/v4 spelling); use xsamples and "
-                                             "ysamples"}},
+             {"integer", "pixelsamples", "",
+              "ignored (pbrt-v3/v4 spelling); use xsamples and "
+              "ysamples"}},
             {"pixel-samples"},
             {}};
         return kInfo;
@@ -66,7 +67,7 @@ public:
                     }
     }
 
-private:
+  private:
     int nx_, ny_;
     bool jitter_;
     TileGrid tiles_;

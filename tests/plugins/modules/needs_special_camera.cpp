@@ -4,7 +4,7 @@
 namespace pbrt {
 
 class NeedsSpecialCamera final : public Camera {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{
             PluginCategory::Camera,

@@ -3,7 +3,9 @@
 #include "core/plugin.h"
 
 namespace {
-const pbrt::PluginInfo& neverCalled() { __builtin_trap(); }
+const pbrt::PluginInfo& neverCalled() {
+    __builtin_trap();
+}
 }  // namespace
 
 PBRT_PLUGIN_EXPORT const pbrt::PluginManifest* pbrt_plugin_manifest() {

@@ -4,7 +4,7 @@
 namespace pbrt {
 
 class SpecialSampler final : public Sampler {
-public:
+  public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{PluginCategory::Sampler,
                                       "test_special",
@@ -39,7 +39,7 @@ public:
             }
     }
 
-private:
+  private:
     ImageGeometry film_;
 };
 
