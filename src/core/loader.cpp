@@ -185,8 +185,19 @@ void warnUnusedShapeParameters(const SceneDescription& d, Diagnostics& diag) {
                 "parameter '" + p->declaration() + "' is not used by shape '" + s.type + "'");
     };
     for (const ShapeDesc& s : d.shapes) check(s);
-    for (const auto& [name, shapes] : d.objects)
+    for (const auto& [name, shapes] : d.objects) {
+        bool instanced = std::any_of(d.instances.begin(), d.instances.end(),
+                                     [&](const InstanceDesc& i) { return i.objectName == name; });
+        if (!instanced) {
+            // Never built, so its parameters were never read: say that once instead.
+            if (!shapes.empty())
+                diag.warning(shapes.front().location, "object '" + name +
+                                                          "' is never instanced; its shapes "
+                                                          "are not built");
+            continue;
+        }
         for (const ShapeDesc& s : shapes) check(s);
+    }
 }
 
 }  // namespace

@@ -184,6 +184,9 @@ class Rendering(unittest.TestCase):
             ("Film \"still_renderer\"\n", 1, 1, "Renderer directive"),
             ("WorldBegin\nShape \"trianglemesh\" \"integer indices\" [0 1 5] "
              "\"point P\" [0 0 0 1 0 0 0 1 0]\n", 2, None, "only 3 vertices"),
+            ("WorldBegin\nShape \"trianglemesh\" \"point P\" [0 0 0 1 0 0 0 1e999 0]\n", 2, 22,
+             "not finite"),
+            ("Translate 1e999 0 0\n", 1, 1, "non-finite"),
         ]
         with tempfile.TemporaryDirectory() as tmp:
             for text, line, col, words in cases:
