@@ -108,6 +108,7 @@ int describe(pbrt::PluginRegistry& registry, const std::string& name) {
         }
     if (found) return 0;
     std::vector<std::string> names;
+    names.reserve(all.size());
     for (const pbrt::PluginInfo* info : all) names.push_back(info->name);
     std::vector<std::string> close = pbrt::closestNames(name, names);
     std::cerr << "pbrt: error: no plugin named '" << name << "'";

@@ -143,9 +143,10 @@ bool encodePNG(FILE* file, const RGBImage& image, std::vector<uint8_t>& row) {
     for (int y = 0; y < image.height; ++y) {
         for (int x = 0; x < image.width; ++x) {
             const glm::vec3& p = image.at(x, y);
-            row[3 * x] = toSRGB8(p.x);
-            row[3 * x + 1] = toSRGB8(p.y);
-            row[3 * x + 2] = toSRGB8(p.z);
+            size_t k = 3 * static_cast<size_t>(x);
+            row[k] = toSRGB8(p.x);
+            row[k + 1] = toSRGB8(p.y);
+            row[k + 2] = toSRGB8(p.z);
         }
         png_write_row(png, row.data());
     }
@@ -160,7 +161,7 @@ void writePNG(const std::string& path, const RGBImage& image) {
     std::string temporary = temporaryPathFor(path);
     FILE* file = std::fopen(temporary.c_str(), "wb");
     if (!file) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-    std::vector<uint8_t> row(static_cast<size_t>(image.width) * 3);
+    std::vector<uint8_t> row(static_cast<size_t>(image.width) * 3u);
     bool ok = encodePNG(file, image, row);
     bool closed = std::fclose(file) == 0;
     if (!ok || !closed) {

@@ -137,12 +137,10 @@ std::unique_ptr<T> create(const ResolvedPlugin& r, const CreateContext& context,
     checkParameters(params, *r.module->info, where, diag);
     PluginParams pluginParams(params, *r.module->info, where);
     std::unique_ptr<Plugin> plugin = r.module->manifest->create(pluginParams, context);
-    T* typed = dynamic_cast<T*>(plugin.get());
-    if (!typed)
+    if (!dynamic_cast<T*>(plugin.get()))
         throwSceneError(where, "module '" + r.module->path + "' does not implement a " +
                                    categoryNoun(r.category));
-    plugin.release();
-    return std::unique_ptr<T>(typed);
+    return std::unique_ptr<T>(static_cast<T*>(plugin.release()));
 }
 
 void warnDescriptions(const SceneDescription& d, const ResolvedPlugin& integrator,
@@ -185,7 +183,9 @@ void warnUnusedShapeParameters(const SceneDescription& d, Diagnostics& diag) {
                 "parameter '" + p->declaration() + "' is not used by shape '" + s.type + "'");
     };
     for (const ShapeDesc& s : d.shapes) check(s);
-    for (const auto& [name, shapes] : d.objects) {
+    for (const auto& object : d.objects) {
+        const std::string& name = object.first;
+        const std::vector<ShapeDesc>& shapes = object.second;
         bool instanced = std::any_of(d.instances.begin(), d.instances.end(),
                                      [&](const InstanceDesc& i) { return i.objectName == name; });
         if (!instanced) {

@@ -219,14 +219,14 @@ void SceneBuilder::lookAt(const Vec3& eye, const Vec3& look, const Vec3& up,
     updateTransforms(loc, "LookAt", [&](const Mat4& c) { return c * m; });
 }
 
-void SceneBuilder::concatTransform(const double v[16], const SourceLocation& loc) {
-    Mat4 m = matrixFromPbrt(v);
-    updateTransforms(loc, "ConcatTransform", [&](const Mat4& c) { return c * m; });
+void SceneBuilder::concatTransform(const double m[16], const SourceLocation& loc) {
+    Mat4 matrix = matrixFromPbrt(m);
+    updateTransforms(loc, "ConcatTransform", [&](const Mat4& c) { return c * matrix; });
 }
 
-void SceneBuilder::transform(const double v[16], const SourceLocation& loc) {
-    Mat4 m = matrixFromPbrt(v);
-    updateTransforms(loc, "Transform", [&](const Mat4&) { return m; });
+void SceneBuilder::transform(const double m[16], const SourceLocation& loc) {
+    Mat4 matrix = matrixFromPbrt(m);
+    updateTransforms(loc, "Transform", [&](const Mat4&) { return matrix; });
 }
 
 void SceneBuilder::coordinateSystem(const StringArg& name, const SourceLocation&) {

@@ -22,7 +22,7 @@ Mat4 rotateMatrix(double degrees, const Vec3& axis);
 bool lookAtMatrix(const Vec3& eye, const Vec3& look, const Vec3& up, Mat4* out);
 // The 16 numbers of pbrt's Transform/ConcatTransform, in file order (pbrt stores them
 // transposed: the first four are the first column).
-Mat4 matrixFromPbrt(const double m[16]);
+Mat4 matrixFromPbrt(const double v[16]);
 
 Vec3 transformPoint(const Mat4& m, const Vec3& p);  // with homogeneous divide
 Vec3 transformVector(const Mat4& m, const Vec3& v);
