@@ -3,6 +3,8 @@
 // normals, the levels spellings, non-manifold input, errors and the real killeroo.
 #include <gtest/gtest.h>
 
+#include "test_scenes.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -412,39 +414,17 @@ TEST(LoopSubdiv, Errors) {
 
 // ---- the real killeroo ----
 
-std::vector<double> readArray(const std::string& text, const std::string& decl) {
-    std::vector<double> values;
-    size_t at = text.find("\"" + decl + "\"");
-    if (at == std::string::npos) return values;
-    size_t open = text.find('[', at), close = text.find(']', open);
-    const char* p = text.c_str() + open + 1;
-    const char* end = text.c_str() + close;
-    while (p < end) {
-        char* next = nullptr;
-        double v = std::strtod(p, &next);
-        if (next == p) {
-            ++p;
-            continue;
-        }
-        values.push_back(v);
-        p = next;
-    }
-    return values;
-}
-
 TEST(LoopSubdivRealScenes, Killeroo) {
     const std::string path =
         std::string(PBRT_SHARED_SCENES_DIR) + "/pbrt-v2/geometry/killeroo.pbrt";
     std::ifstream in(path);
     if (!in) GTEST_SKIP() << "no " << path;
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
     ControlMesh control;
-    std::vector<double> p = readArray(text, "point P");
+    std::vector<double> p = testing::firstShapeNumbers(path, "P");
     for (size_t i = 0; i + 2 < p.size(); i += 3)
         control.positions.push_back({p[i], p[i + 1], p[i + 2]});
-    for (double v : readArray(text, "integer indices")) control.indices.push_back(uint32_t(v));
+    for (double v : testing::firstShapeNumbers(path, "indices"))
+        control.indices.push_back(uint32_t(v));
     ASSERT_GT(control.positions.size(), 1000u);
     const EdgeUse use = edgeUse(control.indices);
     size_t boundary = 0;

@@ -2,6 +2,8 @@
 // shapes, object instances, and the real bunny.
 #include <gtest/gtest.h>
 
+#include "test_scenes.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -503,39 +505,15 @@ TEST(ShapeBuildGeometry, UndefinedObjectIsAnError) {
 
 // ---- the real bunny (35,947 vertices) ----
 
-// Reads the numbers of `"<decl>" [ ... ]` from a pbrt file (enough for these geometry files;
-// the real parser is tested elsewhere).
-std::vector<double> readArray(const std::string& text, const std::string& decl) {
-    std::vector<double> values;
-    size_t at = text.find("\"" + decl + "\"");
-    if (at == std::string::npos) return values;
-    size_t open = text.find('[', at), close = text.find(']', open);
-    const char* p = text.c_str() + open + 1;
-    const char* end = text.c_str() + close;
-    while (p < end) {
-        char* next = nullptr;
-        double v = std::strtod(p, &next);
-        if (next == p) {
-            ++p;
-            continue;
-        }
-        values.push_back(v);
-        p = next;
-    }
-    return values;
-}
-
 TEST(ShapeRealScenes, BunnyBuildsFastAndKeepsItsVertices) {
     const std::string path = std::string(PBRT_SHARED_SCENES_DIR) + "/pbrt-v2/geometry/bunny.pbrt";
     std::ifstream in(path);
     if (!in) GTEST_SKIP() << "no " << path;
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
-    ShapeDesc d = shape("trianglemesh",
-                        {numbers("point", "P", readArray(text, "point P")),
-                         numbers("integer", "indices", readArray(text, "integer indices"))},
-                        translateMatrix({0, -0.033, 0}));
+    ShapeDesc d =
+        shape("trianglemesh",
+              {numbers("point", "P", testing::firstShapeNumbers(path, "P")),
+               numbers("integer", "indices", testing::firstShapeNumbers(path, "indices"))},
+              translateMatrix({0, -0.033, 0}));
     const auto t0 = std::chrono::steady_clock::now();
     Built b = build(d);
     const double ms =
@@ -556,8 +534,8 @@ TEST(ShapeRealScenes, BunnyBuildsFastAndKeepsItsVertices) {
     std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                 ("pbrt_shapes_bunny_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
-    const std::vector<double> P = readArray(text, "point P");
-    const std::vector<double> I = readArray(text, "integer indices");
+    const std::vector<double> P = testing::firstShapeNumbers(path, "P");
+    const std::vector<double> I = testing::firstShapeNumbers(path, "indices");
     for (bool binary : {true, false}) {
         const std::filesystem::path ply = dir / (binary ? "bunny_binary.ply" : "bunny_ascii.ply");
         {
