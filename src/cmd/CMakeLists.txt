@@ -5,3 +5,11 @@ set_target_properties(pbrt PROPERTIES
   BUILD_RPATH "$ORIGIN/../lib"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS pbrt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(pbrt-vismap pbrt_vismap.cpp)
+target_link_libraries(pbrt-vismap PRIVATE pbrt_core)
+target_compile_options(pbrt-vismap PRIVATE ${PBRT_WARNING_FLAGS})
+set_target_properties(pbrt-vismap PROPERTIES
+  BUILD_RPATH "$ORIGIN/../lib"
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS pbrt-vismap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

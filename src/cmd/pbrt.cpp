@@ -2,6 +2,7 @@
 //
 // Exit status: 0 success, 1 scene (or output) error, 2 usage error.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -37,6 +38,7 @@ options:
   --threads N         worker threads (default: all cores)
   --quiet             no progress bar and no informational messages (warnings still shown)
   --stats FILE        write what the run did as JSON (plugins, rays, texels, files, ...)
+  --frames A:B        render only frames A <= i < B of a sequence (A: or :B leave one open)
 
 plugins are found in the core's plugin directory and in PBRT_PLUGIN_PATH (colon-separated).
 exit status: 0 success, 1 scene error, 2 usage error.
@@ -47,7 +49,28 @@ struct Options {
     bool check = false, listPlugins = false, quiet = false, reference = false;
     std::string describe, statsFile;
     int threads = 0;
+    int64_t frameBegin = -1, frameEnd = -1;
 };
+
+// "A:B", "A:" or ":B" (half-open, 0-based).
+void parseFrameRange(const std::string& text, Options& o) {
+    size_t colon = text.find(':');
+    auto number = [&](const std::string& part, int64_t fallback) -> int64_t {
+        if (part.empty()) return fallback;
+        char* end = nullptr;
+        long long v = std::strtoll(part.c_str(), &end, 10);
+        if (*end != 0 || v < 0)
+            throw pbrt::UsageError("--frames needs A:B with whole numbers 0 <= A <= B, not '" +
+                                   text + "'");
+        return v;
+    };
+    if (colon == std::string::npos)
+        throw pbrt::UsageError("--frames needs A:B (for example 0:100), not '" + text + "'");
+    o.frameBegin = number(text.substr(0, colon), 0);
+    o.frameEnd = number(text.substr(colon + 1), INT64_MAX);
+    if (o.frameEnd < o.frameBegin)
+        throw pbrt::UsageError("--frames A:B needs A <= B, not '" + text + "'");
+}
 
 Options parseArguments(int argc, char** argv) {
     Options o;
@@ -76,6 +99,8 @@ Options parseArguments(int argc, char** argv) {
             o.describe = value(i, "--describe");
         } else if (a == "--quiet") {
             o.quiet = true;
+        } else if (a == "--frames") {
+            parseFrameRange(value(i, "--frames"), o);
         } else if (a == "--stats") {
             o.statsFile = value(i, "--stats");
         } else if (a == "--threads" || a == "--nthreads") {
@@ -171,6 +196,8 @@ int main(int argc, char** argv) {
                                 *loaded.integrator,    *loaded.film,    loaded.cameraToWorld,
                                 pbrt::RenderOptions{}, diagnostics,     {}};
             job.options.quiet = options.quiet;
+            job.options.frameBegin = options.frameBegin;
+            job.options.frameEnd = options.frameEnd;
             loaded.renderer->render(job);
             if (!options.quiet)
                 for (const std::string& path : job.filesWritten)

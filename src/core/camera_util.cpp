@@ -54,3 +54,53 @@ Ray cameraToWorldRay(const Mat4& cameraToWorld, const glm::dvec3& origin,
     return ray;
 }
 }  // namespace pbrt
+
+#include "core/hemicube.h"
+
+namespace pbrt {
+void hemicubeRays(const Mat4& cameraToWorld, bool global, const SampleBlock& block, RayBlock& out) {
+    const size_t n = block.samples.size();
+    out.rays.resize(n);
+    out.weights.assign(n, 1.0f);
+    std::optional<CubeFace> face = cubeFaceFromIndex(block.face);
+    const double resolution = block.faceResolution;
+    if (!face || !(resolution > 0)) {
+        out.weights.assign(n, 0.0f);  // not a face block: no rays
+        return;
+    }
+    const glm::dvec3 origin = transformPoint(cameraToWorld, glm::dvec3(0.0));
+    for (size_t k = 0; k < n; ++k) {
+        const CameraSample& s = block.samples[k];
+        glm::dvec3 d = cubeFaceDirection(*face, s.imageX / resolution, s.imageY / resolution);
+        if (!global) d = transformVector(cameraToWorld, d);
+        Ray& ray = out.rays[k];
+        ray.origin = glm::vec3(origin);
+        ray.direction = glm::vec3(glm::normalize(d));
+        ray.tMin = 0.0f;
+    }
+}
+}  // namespace pbrt
+
+namespace pbrt {
+glm::dvec3 hemisphereDirection(double x, double y, const ImageGeometry& film) {
+    double theta = (M_PI / 2) * (y / film.yResolution);
+    double phi = 2 * M_PI * (x / film.xResolution);
+    return {std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+}
+
+void hemisphereRays(const Mat4& cameraToWorld, bool global, const ImageGeometry& film,
+                    const SampleBlock& block, RayBlock& out) {
+    const size_t n = block.samples.size();
+    out.rays.resize(n);
+    out.weights.assign(n, 1.0f);
+    const glm::dvec3 origin = transformPoint(cameraToWorld, glm::dvec3(0.0));
+    for (size_t k = 0; k < n; ++k) {
+        glm::dvec3 d = hemisphereDirection(block.samples[k].imageX, block.samples[k].imageY, film);
+        if (!global) d = transformVector(cameraToWorld, d);
+        Ray& ray = out.rays[k];
+        ray.origin = glm::vec3(origin);
+        ray.direction = glm::vec3(glm::normalize(d));
+        ray.tMin = 0.0f;
+    }
+}
+}  // namespace pbrt

@@ -32,3 +32,18 @@ namespace pbrt {
 Ray cameraToWorldRay(const Mat4& cameraToWorld, const glm::dvec3& origin,
                      const glm::dvec3& direction);
 }  // namespace pbrt
+
+namespace pbrt {
+// World-space rays through the hemicube texels of a face block (hemicube cameras). The frame is
+// the camera's (local) or the world axes at the camera position (global).
+void hemicubeRays(const Mat4& cameraToWorld, bool global, const SampleBlock& block, RayBlock& out);
+}  // namespace pbrt
+
+namespace pbrt {
+// The seed's hemisphere mapping: theta = (pi/2) y/Ny, phi = 2 pi x/Nx,
+// d = [sin theta cos phi, cos theta, sin theta sin phi] in the camera frame (global: world axes
+// at the camera position).
+glm::dvec3 hemisphereDirection(double x, double y, const ImageGeometry& film);
+void hemisphereRays(const Mat4& cameraToWorld, bool global, const ImageGeometry& film,
+                    const SampleBlock& block, RayBlock& out);
+}  // namespace pbrt

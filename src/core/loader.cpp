@@ -300,6 +300,8 @@ LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry, Diagn
     }
 
     CreateContext context{diag, d, {}, d.camera.cameraToWorld};
+    for (const ResolvedPlugin& r : out.resolved)
+        context.chosen[static_cast<int>(r.category)] = r.module->info;
     out.film = create<Film>(out.resolved[0], context, diag);
     context.film = out.film->geometry();
     out.sampler = create<Sampler>(out.resolved[1], context, diag);

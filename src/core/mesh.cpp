@@ -145,4 +145,26 @@ Bounds3 Geometry::bounds() const {
     return b;
 }
 
+std::vector<glm::dvec3> vertexNormals(const TriangleMesh& mesh) {
+    std::vector<glm::dvec3> normals(mesh.positions.size(), glm::dvec3(0.0));
+    if (mesh.normals.size() == mesh.positions.size()) {
+        for (size_t i = 0; i < normals.size(); ++i) normals[i] = glm::dvec3(mesh.normals[i]);
+    } else {
+        for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+            uint32_t a = mesh.indices[3 * t], b = mesh.indices[3 * t + 1],
+                     c = mesh.indices[3 * t + 2];
+            glm::dvec3 pa(mesh.positions[a]), pb(mesh.positions[b]), pc(mesh.positions[c]);
+            glm::dvec3 n = glm::cross(pb - pa, pc - pa);  // length = twice the area
+            normals[a] += n;
+            normals[b] += n;
+            normals[c] += n;
+        }
+    }
+    for (glm::dvec3& n : normals) {
+        double length = glm::length(n);
+        n = (length > 0 && std::isfinite(length)) ? n / length : glm::dvec3(0.0);
+    }
+    return normals;
+}
+
 }  // namespace pbrt

@@ -74,6 +74,11 @@ struct Quadric {
     Bounds3 worldBounds() const;
 };
 
+// Per-vertex normals: the mesh's own where it has them, else the area-weighted sum of the
+// adjacent triangles' normals (unnormalized cross products), normalized. A vertex no triangle
+// uses, or whose triangles cancel, gets (0, 0, 0): callers must treat that as "no normal".
+std::vector<glm::dvec3> vertexNormals(const TriangleMesh& mesh);
+
 struct Geometry {
     std::vector<TriangleMesh> meshes;
     std::vector<Quadric> quadrics;

@@ -134,6 +134,8 @@ struct SampleBlock {
     int index = 0;
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     int face = -1;  // hemicube face, or -1
+    // For face blocks: imageX/imageY are raster positions in a faceResolution^2 grid per face.
+    int faceResolution = 0;
     std::vector<CameraSample> samples;
 };
 
@@ -177,6 +179,8 @@ class SurfaceIntegrator : public Plugin {
     virtual bool needsRayQueries() const { return true; }
     // Per frame, before its blocks (the seed's preProcess).
     virtual void preprocess(const Scene& /*scene*/, const FrameContext& /*frame*/) {}
+    // Whether several frames may be evaluated (and preprocessed) at once on different threads.
+    virtual bool providesParallelFrames() const { return true; }
     // Fills out.values for every sample. Thread-safe.
     virtual void evaluate(const Scene& scene, const FrameContext& frame, const SampleBlock& block,
                           const RayBlock& rays, ValueBlock& out) const = 0;
@@ -225,6 +229,15 @@ struct CreateContext {
     const SceneDescription& scene;
     ImageGeometry film;       // for cameras and samplers (valid once the film exists)
     Mat4 cameraToWorld{1.0};  // for cameras
+    // The plugin chosen for each category (indexed by PluginCategory), known before any is
+    // created, so a plugin can adapt to its partners' capabilities. Null where none is loaded.
+    const PluginInfo* chosen[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+
+    const PluginInfo* chosenIn(PluginCategory c) const { return chosen[static_cast<int>(c)]; }
+    bool partnerProvides(PluginCategory c, std::string_view capability) const {
+        const PluginInfo* info = chosenIn(c);
+        return info && info->providesCapability(capability);
+    }
 };
 
 // ---------------------------------------------------------------------------------------------

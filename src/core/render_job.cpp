@@ -6,12 +6,11 @@
 
 namespace pbrt {
 
-std::vector<std::string> renderFrame(RenderJob& job, const FrameContext& frame,
-                                     ProgressReporter* progress) {
+std::vector<std::string> renderFrame(const RenderJob& job, const FrameContext& frame,
+                                     ProgressReporter* progress, bool parallelBlocks) {
     job.integrator.preprocess(job.scene, frame);
     std::unique_ptr<FilmFrame> filmFrame = job.film.beginFrame(frame);
-    const int blocks = job.sampler.blockCount();
-    parallelFor(blocks, [&](int64_t b) {
+    auto runBlock = [&](int64_t b) {
         // Per-task buffers: a block is a whole tile or face, so allocation is amortized.
         SampleBlock block;
         RayBlock rays;
@@ -20,13 +19,20 @@ std::vector<std::string> renderFrame(RenderJob& job, const FrameContext& frame,
         job.camera.generateRays(frame, block, rays);
         job.integrator.evaluate(job.scene, frame, block, rays, values);
         filmFrame->addBlock(block, values);
-        Stats::instance().texelsComputed += static_cast<int64_t>(block.samples.size());
+        Stats& stats = Stats::instance();
+        stats.texelsComputed += static_cast<int64_t>(block.samples.size());
+        if (block.face >= 0) stats.facesRendered += 1;
         if (progress) progress->update(static_cast<int64_t>(block.samples.size()));
-    });
+    };
+    const int blocks = job.sampler.blockCount();
+    if (parallelBlocks) {
+        parallelFor(blocks, runBlock);
+    } else {
+        for (int b = 0; b < blocks; ++b) runBlock(b);
+    }
     std::vector<std::string> written = filmFrame->write();
     for (const std::string& path : written) Stats::instance().addFileWritten(path);
     Stats::instance().frames += 1;
-    job.filesWritten.insert(job.filesWritten.end(), written.begin(), written.end());
     return written;
 }
 

@@ -1,6 +1,7 @@
 // What a Renderer plugin gets: the loaded scene and plugins, and how to run.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@ namespace pbrt {
 struct RenderOptions {
     bool quiet = false;
     bool progress = true;  // draw a progress bar when stderr is a terminal
+    // Frames [frameBegin, frameEnd) of a sequence (--frames A:B); -1 = not restricted.
+    int64_t frameBegin = -1, frameEnd = -1;
 };
 
 struct RenderJob {
@@ -27,10 +30,12 @@ struct RenderJob {
 };
 
 // The pipeline for one frame, shared by every renderer: integrator.preprocess, then for each
-// sample block (in parallel): sampler -> camera -> integrator -> film; then the film writes.
-// Returns the paths written. progress may be null.
+// sample block: sampler -> camera -> integrator -> film; then the film writes. Blocks run in
+// parallel when parallelBlocks is set (a renderer that runs frames in parallel passes false).
+// Returns the paths written (and records them in Stats); it does not touch job.filesWritten,
+// so frames may run concurrently. progress may be null.
 class ProgressReporter;
-std::vector<std::string> renderFrame(RenderJob& job, const FrameContext& frame,
-                                     ProgressReporter* progress);
+std::vector<std::string> renderFrame(const RenderJob& job, const FrameContext& frame,
+                                     ProgressReporter* progress, bool parallelBlocks = true);
 
 }  // namespace pbrt

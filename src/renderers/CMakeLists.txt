@@ -1,1 +1,2 @@
 pbrt_add_plugin(renderer still_renderer SOURCES still_renderer.cpp)
+pbrt_add_plugin(renderer sequence_renderer SOURCES sequence_renderer.cpp)

@@ -28,7 +28,7 @@ class StillRenderer final : public Renderer {
         ProgressReporter progress(
             job.sampler.samplesPerFrame(), "Rendering",
             job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
-        renderFrame(job, frame, &progress);
+        job.filesWritten = renderFrame(job, frame, &progress);
         progress.finish();
     }
 };

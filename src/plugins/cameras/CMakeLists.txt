@@ -1,3 +1,7 @@
 pbrt_add_plugin(camera perspective SOURCES perspective.cpp)
 pbrt_add_plugin(camera orthographic SOURCES orthographic.cpp)
 pbrt_add_plugin(camera environment SOURCES environment.cpp)
+pbrt_add_plugin(camera hemicube_camera SOURCES hemicube_camera.cpp)
+pbrt_add_plugin(camera hemicube_camera_global SOURCES hemicube_camera_global.cpp)
+pbrt_add_plugin(camera hemisphere_camera SOURCES hemisphere_camera.cpp)
+pbrt_add_plugin(camera hemisphere_camera_global SOURCES hemisphere_camera_global.cpp)

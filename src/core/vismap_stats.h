@@ -1,0 +1,21 @@
+// Visible fractions of a vismap, from the exact texel weights of src/core/hemicube.h.
+//
+//   visible_fraction: solid-angle weighted, over the hemisphere (local frames, hemisphere
+//     images) or the whole sphere (global frames);
+//   cosine_weighted_visible_fraction: weighted by the clamped cosine about the frame's axis,
+//     normalized so an unoccluded frame gives 1. The axis is the view (+z) for hemicube frames,
+//     and the pole (+y, the up vector) for hemisphere images, whose camera looks around +y.
+#pragma once
+
+#include "core/vismap.h"
+
+namespace pbrt {
+
+struct VisibleFractions {
+    double visible = 0;         // solid-angle weighted
+    double cosineWeighted = 0;  // clamped-cosine weighted
+};
+
+VisibleFractions visibleFractions(const Vismap& map);
+
+}  // namespace pbrt

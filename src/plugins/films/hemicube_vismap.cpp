@@ -1,0 +1,91 @@
+// Film "hemicube_vismap": run-length encoded visibility per hemicube face, one vismap file per
+// frame (docs/formats.md). A local camera gives a local map (five faces, below-horizon texels 0),
+// a global camera all six faces. Each texel is 1 when the mean of its samples is >= 1/2.
+// Parameters: see info() below (the table is the only source).
+#include "core/hemicube.h"
+#include "core/image_io.h"
+#include "core/plugin.h"
+#include "core/stats.h"
+#include "core/vismap_accumulator.h"
+
+namespace pbrt {
+
+class HemicubeVismapFilm final : public Film {
+  public:
+    static const PluginInfo& info() {
+        static const PluginInfo kInfo{
+            PluginCategory::Film,
+            "hemicube_vismap",
+            "Run-length encoded visibility for each hemicube face (seed B.4); one file a frame.",
+            {{"string", "filename", "hemicube.vismap",
+              "output path; a sequence writes base.<frame>.ext"},
+             {"integer", "xresolution", "32", "texels per face side (even)"},
+             {"integer", "yresolution", "32", "must equal xresolution"}},
+            {"cube-faces", "vismap-output"},
+            {{PluginCategory::Camera, "hemicube-rays",
+              "use Camera \"hemicube_camera\" or \"hemicube_camera_global\""}}};
+        return kInfo;
+    }
+
+    static std::unique_ptr<HemicubeVismapFilm> create(const PluginParams& params,
+                                                      const CreateContext& context) {
+        int nx = params.getInt("xresolution"), ny = params.getInt("yresolution");
+        if (nx != ny)
+            params.fail("yresolution", "hemicube faces are square: 'integer xresolution' (" +
+                                           std::to_string(nx) + ") and 'integer yresolution' (" +
+                                           std::to_string(ny) + ") must be equal");
+        std::string problem = validateHemicubeResolution(nx);
+        if (!problem.empty()) params.fail("xresolution", "hemicube_vismap: " + problem);
+        std::string filename = params.getString("filename");
+        if (filename.empty()) params.fail("filename", "'string filename' must not be empty");
+        bool global = context.partnerProvides(PluginCategory::Camera, "hemicube-global");
+        return std::make_unique<HemicubeVismapFilm>(
+            nx, filename, global ? VismapFrameType::Global : VismapFrameType::Local);
+    }
+
+    HemicubeVismapFilm(int resolution, std::string filename, VismapFrameType type)
+        : resolution_(resolution), filename_(std::move(filename)), type_(type) {}
+
+    ImageGeometry geometry() const override {
+        return {resolution_, resolution_, 0, 0, resolution_, resolution_};
+    }
+
+    std::unique_ptr<FilmFrame> beginFrame(const FrameContext& frame) const override {
+        return std::make_unique<Frame>(*this, frame);
+    }
+
+  private:
+    class Frame final : public FilmFrame {
+      public:
+        Frame(const HemicubeVismapFilm& film, const FrameContext& frame)
+            : accumulator_(film.type_, film.resolution_, film.resolution_),
+              path_(insertFileSuffix(film.filename_, frame.fileSuffix)),
+              cameraToWorld_(frame.cameraToWorld),
+              index_(frame.index) {}
+
+        void addBlock(const SampleBlock& block, const ValueBlock& values) override {
+            for (size_t k = 0; k < block.samples.size(); ++k)
+                accumulator_.add(block.face, static_cast<int>(block.samples[k].imageX),
+                                 static_cast<int>(block.samples[k].imageY), values.values[k].x);
+        }
+
+        std::vector<std::string> write() override {
+            writeVismapFile(path_, accumulator_.finish(cameraToWorld_, index_));
+            return {path_};
+        }
+
+      private:
+        VismapAccumulator accumulator_;
+        std::string path_;
+        Mat4 cameraToWorld_;
+        int index_;
+    };
+
+    int resolution_;
+    std::string filename_;
+    VismapFrameType type_;
+};
+
+}  // namespace pbrt
+
+PBRT_REGISTER_PLUGIN(pbrt::HemicubeVismapFilm)

@@ -1,0 +1,84 @@
+// Film "vismap": a run-length encoded visibility image (seed B.4), for image cameras such as
+// the hemisphere camera; one vismap file per frame (docs/formats.md). Each pixel is 1 when the
+// mean of its samples is >= 1/2.
+// Parameters: see info() below (the table is the only source).
+#include "core/image_io.h"
+#include "core/plugin.h"
+#include "core/vismap_accumulator.h"
+
+namespace pbrt {
+
+class VismapFilm final : public Film {
+  public:
+    static const PluginInfo& info() {
+        static const PluginInfo kInfo{
+            PluginCategory::Film,
+            "vismap",
+            "A run-length encoded visibility image (seed B.4); one file a frame.",
+            {{"string", "filename", "image.vismap",
+              "output path; a sequence writes base.<frame>.ext"},
+             {"integer", "xresolution", "64", "image width"},
+             {"integer", "yresolution", "32", "image height"}},
+            {"image-output", "vismap-output"},
+            {{PluginCategory::Camera, "image-rays",
+              "use an image camera such as Camera \"hemisphere_camera\" (for hemicube cameras "
+              "use Film \"hemicube_vismap\")"}}};
+        return kInfo;
+    }
+
+    static std::unique_ptr<VismapFilm> create(const PluginParams& params, const CreateContext&) {
+        int w = params.getInt("xresolution"), h = params.getInt("yresolution");
+        for (const char* name : {"xresolution", "yresolution"}) {
+            int v = params.getInt(name);
+            if (v < 1 || v > 16384)
+                params.fail(name, std::string("'integer ") + name +
+                                      "' must be between 1 and 16384, got " + std::to_string(v));
+        }
+        std::string filename = params.getString("filename");
+        if (filename.empty()) params.fail("filename", "'string filename' must not be empty");
+        return std::make_unique<VismapFilm>(w, h, filename);
+    }
+
+    VismapFilm(int width, int height, std::string filename)
+        : width_(width), height_(height), filename_(std::move(filename)) {}
+
+    ImageGeometry geometry() const override { return {width_, height_, 0, 0, width_, height_}; }
+
+    std::unique_ptr<FilmFrame> beginFrame(const FrameContext& frame) const override {
+        return std::make_unique<Frame>(*this, frame);
+    }
+
+  private:
+    class Frame final : public FilmFrame {
+      public:
+        Frame(const VismapFilm& film, const FrameContext& frame)
+            : accumulator_(VismapFrameType::Image, film.width_, film.height_),
+              path_(insertFileSuffix(film.filename_, frame.fileSuffix)),
+              cameraToWorld_(frame.cameraToWorld),
+              index_(frame.index) {}
+
+        void addBlock(const SampleBlock& block, const ValueBlock& values) override {
+            for (size_t k = 0; k < block.samples.size(); ++k)
+                accumulator_.add(0, static_cast<int>(block.samples[k].imageX),
+                                 static_cast<int>(block.samples[k].imageY), values.values[k].x);
+        }
+
+        std::vector<std::string> write() override {
+            writeVismapFile(path_, accumulator_.finish(cameraToWorld_, index_));
+            return {path_};
+        }
+
+      private:
+        VismapAccumulator accumulator_;
+        std::string path_;
+        Mat4 cameraToWorld_;
+        int index_;
+    };
+
+    int width_, height_;
+    std::string filename_;
+};
+
+}  // namespace pbrt
+
+PBRT_REGISTER_PLUGIN(pbrt::VismapFilm)

@@ -1,0 +1,217 @@
+// Renderer "sequence_renderer": loads the scene once and renders one frame per camera placement
+// (the seed's sequence renderer). Placements come from the positions/views/ups lists, or from
+// every vertex of a mesh of the scene (its position, offset along its normal, and the normal as
+// the view). Frames run in parallel, each frame's blocks serially, so the bytes written do not
+// depend on the thread count; a film or integrator writing base.ext writes base.<frame>.ext.
+// Parameters: see info() below (the table is the only source).
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "core/parallel.h"
+#include "core/plugin.h"
+#include "core/progress.h"
+#include "core/render_job.h"
+#include "core/scene.h"
+
+namespace pbrt {
+
+class SequenceRenderer final : public Renderer {
+  public:
+    static const PluginInfo& info() {
+        static const PluginInfo kInfo{
+            PluginCategory::Renderer,
+            "sequence_renderer",
+            "Loads the scene once and renders one frame per camera placement (per vertex).",
+            {{"point3", "positions", "", "camera positions, one per frame"},
+             {"vector3", "views", "",
+              "viewing directions, one per frame (for a local "
+              "hemicube: the vertex normal)"},
+             {"vector3", "ups", "", "up vectors, one per frame"},
+             {"integer", "meshshape", "-1",
+              "index (0-based, in file order of the Shape directives) of a shape whose "
+              "vertices become the frames: frame i is vertex i; -1 = use positions/views/ups"},
+             {"float", "normaloffset", "9.5367431640625e-07",
+              "with meshshape: each position is moved this far along its normal, in units of "
+              "the largest absolute coordinate of the scene's bounds (default 2^-20, a power of "
+              "two so that scaling the scene by a power of two scales every ray exactly)"},
+             {"bool", "flipnormals", "false", "with meshshape: use the opposite normals"},
+             {"integer", "frames", "",
+              "A B: render only frames A <= i < B (--frames A:B on "
+              "the command line overrides it)"}},
+            {"sequence"},
+            {}};
+        return kInfo;
+    }
+
+    struct Placement {
+        glm::dvec3 position, view, up;
+    };
+
+    static std::unique_ptr<SequenceRenderer> create(const PluginParams& params,
+                                                    const CreateContext& context) {
+        auto r = std::make_unique<SequenceRenderer>();
+        r->location_ = params.directiveLocation();
+        r->meshShape_ = params.getInt("meshshape");
+        r->normalOffset_ = params.getFloat("normaloffset");
+        r->flipNormals_ = params.getBool("flipnormals");
+        // The hemisphere cameras look around their +y (up) axis, the hemicube cameras around
+        // +z (view): a mesh frame points whichever the camera uses at the normal.
+        r->normalIsUp_ = context.partnerProvides(PluginCategory::Camera, "axis-up");
+        if (!(r->normalOffset_ >= 0) || !std::isfinite(r->normalOffset_))
+            params.fail("normaloffset", "'float normaloffset' must be finite and >= 0");
+        std::vector<glm::dvec3> positions = params.getPoint3s("positions");
+        std::vector<glm::dvec3> views = params.getVector3s("views");
+        std::vector<glm::dvec3> ups = params.getVector3s("ups");
+        if (r->meshShape_ >= 0) {
+            if (!positions.empty() || !views.empty() || !ups.empty())
+                params.fail("meshshape",
+                            "give either 'integer meshshape' or "
+                            "positions/views/ups, not both");
+            if (r->meshShape_ >= static_cast<int>(context.scene.shapes.size()))
+                params.fail("meshshape", "'integer meshshape' is " + std::to_string(r->meshShape_) +
+                                             ", but the scene "
+                                             "has only " +
+                                             std::to_string(context.scene.shapes.size()) +
+                                             " shapes");
+        } else if (r->meshShape_ != -1) {
+            params.fail("meshshape", "'integer meshshape' must be -1 or a shape index");
+        } else {
+            if (positions.empty())
+                params.fail("positions",
+                            "sequence_renderer needs 'point3 positions' (or "
+                            "'integer meshshape')");
+            if (views.size() != positions.size())
+                params.fail("views", "'vector3 views' has " + std::to_string(views.size()) +
+                                         " vectors for " + std::to_string(positions.size()) +
+                                         " positions");
+            if (ups.size() != positions.size())
+                params.fail("ups", "'vector3 ups' has " + std::to_string(ups.size()) +
+                                       " vectors for " + std::to_string(positions.size()) +
+                                       " positions");
+            for (size_t i = 0; i < positions.size(); ++i)
+                r->placements_.push_back({positions[i], views[i], ups[i]});
+        }
+        if (params.has("frames")) {
+            std::vector<int> f = params.getInts("frames");
+            if (f.size() != 2 || f[0] < 0 || f[1] < f[0])
+                params.fail("frames", "'integer frames' needs two values A B with 0 <= A <= B");
+            r->frameBegin_ = f[0];
+            r->frameEnd_ = f[1];
+        }
+        return r;
+    }
+
+    void render(RenderJob& job) override {
+        if (meshShape_ >= 0) placementsFromMesh(job.scene.geometry());
+        const int64_t count = static_cast<int64_t>(placements_.size());
+        int64_t begin = 0, end = count;
+        if (frameBegin_ >= 0) begin = frameBegin_, end = frameEnd_;
+        if (job.options.frameBegin >= 0) begin = job.options.frameBegin, end = job.options.frameEnd;
+        begin = std::min(begin, count);
+        end = std::min(end, count);
+
+        std::vector<FrameContext> frames;
+        for (int64_t i = begin; i < end; ++i) frames.push_back(frameContext(i, count));
+
+        ProgressReporter progress(
+            end - begin, "Frames",
+            job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
+        std::vector<std::vector<std::string>> written(frames.size());
+        const bool parallelFrames = job.integrator.providesParallelFrames();
+        if (parallelFrames) {
+            parallelFor(static_cast<int64_t>(frames.size()), [&](int64_t k) {
+                written[k] = renderFrame(job, frames[k], nullptr, /*parallelBlocks=*/false);
+                progress.update(1);
+            });
+        } else {
+            for (size_t k = 0; k < frames.size(); ++k) {
+                written[k] = renderFrame(job, frames[k], nullptr, /*parallelBlocks=*/true);
+                progress.update(1);
+            }
+        }
+        progress.finish();
+        for (const auto& w : written)
+            job.filesWritten.insert(job.filesWritten.end(), w.begin(), w.end());
+    }
+
+  private:
+    FrameContext frameContext(int64_t i, int64_t count) const {
+        const Placement& p = placements_[i];
+        std::string why;
+        if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) ||
+            !std::isfinite(p.position.z))
+            why = "its position is not finite";
+        else if (!(glm::length(p.view) > 0) || !std::isfinite(glm::length(p.view)))
+            why = "its view vector is zero or not finite";
+        else if (!(glm::length(p.up) > 0) || !std::isfinite(glm::length(p.up)))
+            why = "its up vector is zero or not finite";
+        Mat4 worldToCamera;
+        if (why.empty() && !lookAtMatrix(p.position, p.position + p.view, p.up, &worldToCamera))
+            why = "its up vector is parallel to its view vector";
+        if (!why.empty())
+            throwSceneError(location_, "sequence_renderer: frame " + std::to_string(i) +
+                                           " cannot be oriented: " + why);
+        FrameContext frame;
+        frame.index = static_cast<int>(i);
+        frame.count = static_cast<int>(count);
+        frame.cameraToWorld = glm::inverse(worldToCamera);
+        frame.fileSuffix = "." + std::to_string(i);
+        return frame;
+    }
+
+    void placementsFromMesh(const Geometry& geometry) {
+        const TriangleMesh* mesh = nullptr;
+        for (const TriangleMesh& m : geometry.meshes)
+            if (m.origin.shapeIndex == meshShape_) {
+                mesh = &m;
+                break;
+            }
+        if (!mesh)
+            throwSceneError(location_, "sequence_renderer: shape " + std::to_string(meshShape_) +
+                                           " produced no triangle mesh (an unsupported shape "
+                                           "type?)");
+        if (mesh->analytic >= 0 || mesh->sourceVertexCount != mesh->positions.size())
+            throwSceneError(mesh->origin.location,
+                            "sequence_renderer: shape " + std::to_string(meshShape_) + " ('" +
+                                mesh->origin.type +
+                                "') has no one-to-one source vertices to render from");
+        Bounds3 bounds = geometry.bounds();
+        double extent = std::max({std::abs(bounds.lower.x), std::abs(bounds.lower.y),
+                                  std::abs(bounds.lower.z), std::abs(bounds.upper.x),
+                                  std::abs(bounds.upper.y), std::abs(bounds.upper.z)});
+        double offset = normalOffset_ * extent;
+        std::vector<glm::dvec3> normals = vertexNormals(*mesh);
+        placements_.clear();
+        for (size_t v = 0; v < mesh->positions.size(); ++v) {
+            glm::dvec3 n = flipNormals_ ? -normals[v] : normals[v];
+            glm::dvec3 p(mesh->positions[v]);
+            if (glm::length(n) == 0)
+                throwSceneError(mesh->origin.location,
+                                "sequence_renderer: vertex " + std::to_string(v) + " of shape " +
+                                    std::to_string(meshShape_) +
+                                    " has no normal (no triangle uses it, or they cancel)");
+            glm::dvec3 t, b;
+            orthonormalBasis(n, &t, &b);
+            if (normalIsUp_)
+                placements_.push_back({p + offset * n, t, n});
+            else
+                placements_.push_back({p + offset * n, n, b});
+        }
+    }
+
+    SourceLocation location_;
+    std::vector<Placement> placements_;
+    int meshShape_ = -1;
+    double normalOffset_ = 0;
+    bool flipNormals_ = false;
+    bool normalIsUp_ = false;
+    int64_t frameBegin_ = -1, frameEnd_ = -1;
+};
+
+}  // namespace pbrt
+
+PBRT_REGISTER_PLUGIN(pbrt::SequenceRenderer)
