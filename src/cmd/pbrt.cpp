@@ -199,9 +199,24 @@ int main(int argc, char** argv) {
             job.options.frameBegin = options.frameBegin;
             job.options.frameEnd = options.frameEnd;
             loaded.renderer->render(job);
-            if (!options.quiet)
-                for (const std::string& path : job.filesWritten)
-                    std::cout << "pbrt: wrote " << path << "\n";
+            if (!options.quiet) {
+                // A long sequence writes thousands of files: name a few and count the rest.
+                constexpr size_t kListed = 20;
+                for (size_t k = 0; k < job.filesWritten.size() && k < kListed; ++k)
+                    std::cout << "pbrt: wrote " << job.filesWritten[k] << "\n";
+                if (job.filesWritten.size() > kListed)
+                    std::cout << "pbrt: ... and " << job.filesWritten.size() - kListed
+                              << " more files (" << job.filesWritten.size() << " in all)\n";
+            }
+            if (!job.failedFrames.empty()) {
+                std::string list;
+                for (const auto& f : job.failedFrames)
+                    list += (list.empty() ? "" : ", ") + std::to_string(f.first);
+                pbrt::Stats::instance().setValue("frames_failed", "[" + list + "]");
+                std::cerr << "pbrt: error: " << job.failedFrames.size()
+                          << " frame(s) could not be rendered: " << list << "\n";
+                status = 1;
+            }
         }
     } catch (const pbrt::SceneError& e) {
         std::cerr << e.what() << "\n";

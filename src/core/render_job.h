@@ -27,6 +27,9 @@ struct RenderJob {
     RenderOptions options;
     Diagnostics& diagnostics;
     std::vector<std::string> filesWritten;
+    // Frames that could not be rendered (bad input), each with the reason; the others are
+    // rendered regardless. pbrt exits with status 1 if any frame failed.
+    std::vector<std::pair<int64_t, std::string>> failedFrames;
 };
 
 // The pipeline for one frame, shared by every renderer: integrator.preprocess, then for each

@@ -38,7 +38,11 @@ class SequenceRenderer final : public Renderer {
               "with meshshape: each position is moved this far along its normal, in units of "
               "the largest absolute coordinate of the scene's bounds (default 2^-20, a power of "
               "two so that scaling the scene by a power of two scales every ray exactly)"},
-             {"bool", "flipnormals", "false", "with meshshape: use the opposite normals"},
+             {"string", "orientation", "auto",
+              "with meshshape, which way the normals point: \"auto\" keeps normals the file "
+              "gives and otherwise orients the area-weighted ones outwards (flipped when the "
+              "mesh's signed volume is negative), \"file\" keeps the winding's, \"flip\" "
+              "reverses them"},
              {"integer", "frames", "",
               "A B: render only frames A <= i < B (--frames A:B on "
               "the command line overrides it)"}},
@@ -49,6 +53,7 @@ class SequenceRenderer final : public Renderer {
 
     struct Placement {
         glm::dvec3 position, view, up;
+        bool skip = false;  // a mesh vertex with no normal
     };
 
     static std::unique_ptr<SequenceRenderer> create(const PluginParams& params,
@@ -57,7 +62,12 @@ class SequenceRenderer final : public Renderer {
         r->location_ = params.directiveLocation();
         r->meshShape_ = params.getInt("meshshape");
         r->normalOffset_ = params.getFloat("normaloffset");
-        r->flipNormals_ = params.getBool("flipnormals");
+        r->orientation_ = params.getString("orientation");
+        if (r->orientation_ != "auto" && r->orientation_ != "file" && r->orientation_ != "flip")
+            params.fail("orientation",
+                        "'string orientation' must be \"auto\", \"file\" or "
+                        "\"flip\", not \"" +
+                            r->orientation_ + "\"");
         // The hemisphere cameras look around their +y (up) axis, the hemicube cameras around
         // +z (view): a mesh frame points whichever the camera uses at the normal.
         r->normalIsUp_ = context.partnerProvides(PluginCategory::Camera, "axis-up");
@@ -93,7 +103,7 @@ class SequenceRenderer final : public Renderer {
                                        " vectors for " + std::to_string(positions.size()) +
                                        " positions");
             for (size_t i = 0; i < positions.size(); ++i)
-                r->placements_.push_back({positions[i], views[i], ups[i]});
+                r->placements_.push_back({positions[i], views[i], ups[i], false});
         }
         if (params.has("frames")) {
             std::vector<int> f = params.getInts("frames");
@@ -115,7 +125,31 @@ class SequenceRenderer final : public Renderer {
         end = std::min(end, count);
 
         std::vector<FrameContext> frames;
-        for (int64_t i = begin; i < end; ++i) frames.push_back(frameContext(i, count));
+        int64_t skipped = 0;
+        std::string skippedList;
+        for (int64_t i = begin; i < end; ++i) {
+            const Placement& p = placements_[i];
+            if (p.skip) {
+                // A mesh vertex without a normal: nothing to orient a hemicube by; not an error.
+                if (++skipped <= 10)
+                    skippedList += (skippedList.empty() ? "" : ", ") + std::to_string(i);
+                continue;
+            }
+            std::string why;
+            FrameContext frame;
+            if (!frameContext(i, count, &frame, &why)) {
+                job.diagnostics.warning(location_, "sequence_renderer: frame " + std::to_string(i) +
+                                                       " is not rendered: " + why);
+                job.failedFrames.emplace_back(i, why);
+                continue;
+            }
+            frames.push_back(frame);
+        }
+        if (skipped > 0)
+            job.diagnostics.warning(location_, "sequence_renderer: " + std::to_string(skipped) +
+                                                   " vertices have no normal (no triangle uses "
+                                                   "them) and get no frame: " +
+                                                   skippedList + (skipped > 10 ? ", ..." : ""));
 
         ProgressReporter progress(
             end - begin, "Frames",
@@ -139,28 +173,44 @@ class SequenceRenderer final : public Renderer {
     }
 
   private:
-    FrameContext frameContext(int64_t i, int64_t count) const {
+    // False (with the reason) for a placement that cannot be oriented.
+    bool frameContext(int64_t i, int64_t count, FrameContext* frame, std::string* why) const {
         const Placement& p = placements_[i];
-        std::string why;
-        if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) ||
-            !std::isfinite(p.position.z))
-            why = "its position is not finite";
-        else if (!(glm::length(p.view) > 0) || !std::isfinite(glm::length(p.view)))
-            why = "its view vector is zero or not finite";
-        else if (!(glm::length(p.up) > 0) || !std::isfinite(glm::length(p.up)))
-            why = "its up vector is zero or not finite";
+        auto finite = [](const glm::dvec3& v) {
+            return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+        };
         Mat4 worldToCamera;
-        if (why.empty() && !lookAtMatrix(p.position, p.position + p.view, p.up, &worldToCamera))
-            why = "its up vector is parallel to its view vector";
-        if (!why.empty())
-            throwSceneError(location_, "sequence_renderer: frame " + std::to_string(i) +
-                                           " cannot be oriented: " + why);
-        FrameContext frame;
-        frame.index = static_cast<int>(i);
-        frame.count = static_cast<int>(count);
-        frame.cameraToWorld = glm::inverse(worldToCamera);
-        frame.fileSuffix = "." + std::to_string(i);
-        return frame;
+        if (!finite(p.position))
+            *why = "its position is not finite";
+        else if (!finite(p.view) || !(glm::length(p.view) > 0))
+            *why = "its view vector is zero or not finite";
+        else if (!finite(p.up) || !(glm::length(p.up) > 0))
+            *why = "its up vector is zero or not finite";
+        else if (!lookAtMatrix(p.position, p.position + p.view, p.up, &worldToCamera))
+            *why = "its up vector is parallel to its view vector";
+        if (!why->empty()) return false;
+        frame->index = static_cast<int>(i);
+        frame->count = static_cast<int>(count);
+        frame->cameraToWorld = glm::inverse(worldToCamera);
+        frame->fileSuffix = "." + std::to_string(i);
+        return true;
+    }
+
+    // Six times the signed volume enclosed by the triangles (about the centroid, so that open
+    // meshes far from the origin still give a meaningful sign): positive when the winding's
+    // normals point outwards.
+    static double signedVolume(const TriangleMesh& mesh) {
+        glm::dvec3 centre(0.0);
+        for (const glm::vec3& p : mesh.positions) centre += glm::dvec3(p);
+        centre /= std::max<size_t>(1, mesh.positions.size());
+        double volume = 0;
+        for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+            glm::dvec3 a = glm::dvec3(mesh.positions[mesh.indices[3 * t]]) - centre;
+            glm::dvec3 b = glm::dvec3(mesh.positions[mesh.indices[3 * t + 1]]) - centre;
+            glm::dvec3 c = glm::dvec3(mesh.positions[mesh.indices[3 * t + 2]]) - centre;
+            volume += glm::dot(a, glm::cross(b, c));
+        }
+        return volume;
     }
 
     void placementsFromMesh(const Geometry& geometry) {
@@ -174,32 +224,34 @@ class SequenceRenderer final : public Renderer {
             throwSceneError(location_, "sequence_renderer: shape " + std::to_string(meshShape_) +
                                            " produced no triangle mesh (an unsupported shape "
                                            "type?)");
-        if (mesh->analytic >= 0 || mesh->sourceVertexCount != mesh->positions.size())
+        // Frame i is source vertex i: for a subdivision surface the limit position of control
+        // vertex i (the first sourceVertexCount vertices), for a mesh simply vertex i.
+        if (mesh->analytic >= 0 || mesh->sourceVertexCount == 0)
             throwSceneError(mesh->origin.location,
                             "sequence_renderer: shape " + std::to_string(meshShape_) + " ('" +
-                                mesh->origin.type +
-                                "') has no one-to-one source vertices to render from");
+                                mesh->origin.type + "') has no source vertices to render from");
         Bounds3 bounds = geometry.bounds();
         double extent = std::max({std::abs(bounds.lower.x), std::abs(bounds.lower.y),
                                   std::abs(bounds.lower.z), std::abs(bounds.upper.x),
                                   std::abs(bounds.upper.y), std::abs(bounds.upper.z)});
         double offset = normalOffset_ * extent;
         std::vector<glm::dvec3> normals = vertexNormals(*mesh);
+        bool flip = orientation_ == "flip" ||
+                    (orientation_ == "auto" && mesh->normals.empty() && signedVolume(*mesh) < 0);
         placements_.clear();
-        for (size_t v = 0; v < mesh->positions.size(); ++v) {
-            glm::dvec3 n = flipNormals_ ? -normals[v] : normals[v];
+        for (size_t v = 0; v < mesh->sourceVertexCount; ++v) {
+            glm::dvec3 n = flip ? -normals[v] : normals[v];
             glm::dvec3 p(mesh->positions[v]);
-            if (glm::length(n) == 0)
-                throwSceneError(mesh->origin.location,
-                                "sequence_renderer: vertex " + std::to_string(v) + " of shape " +
-                                    std::to_string(meshShape_) +
-                                    " has no normal (no triangle uses it, or they cancel)");
+            if (glm::length(n) == 0) {
+                placements_.push_back({p, n, n, /*skip=*/true});
+                continue;
+            }
             glm::dvec3 t, b;
             orthonormalBasis(n, &t, &b);
             if (normalIsUp_)
-                placements_.push_back({p + offset * n, t, n});
+                placements_.push_back({p + offset * n, t, n, false});
             else
-                placements_.push_back({p + offset * n, n, b});
+                placements_.push_back({p + offset * n, n, b, false});
         }
     }
 
@@ -207,7 +259,7 @@ class SequenceRenderer final : public Renderer {
     std::vector<Placement> placements_;
     int meshShape_ = -1;
     double normalOffset_ = 0;
-    bool flipNormals_ = false;
+    std::string orientation_;
     bool normalIsUp_ = false;
     int64_t frameBegin_ = -1, frameEnd_ = -1;
 };

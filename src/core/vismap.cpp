@@ -1,0 +1,475 @@
+#include "core/vismap.h"
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "core/hemicube.h"
+#include "core/image_io.h"
+#include "core/rle.h"
+
+namespace pbrt {
+
+// ---- The bytes (docs/formats.md) --------------------------------------------------------------
+namespace {
+
+constexpr uint8_t kMagic[8] = {0x89, 'V', 'I', 'S', 'M', 'A', 'P', '\n'};
+
+// Offsets of the fixed header fields.
+constexpr size_t kOffVersion = 8;         // u32
+constexpr size_t kOffFlags = 12;          // u32
+constexpr size_t kOffFileSize = 16;       // u64
+constexpr size_t kOffFrameType = 24;      // u8
+constexpr size_t kOffLayout = 25;         // u8
+constexpr size_t kOffFaceOrder = 26;      // u8
+constexpr size_t kOffTexelEncoding = 27;  // u8
+constexpr size_t kOffWidth = 28;          // u32
+constexpr size_t kOffHeight = 32;         // u32
+constexpr size_t kOffFaceCount = 36;      // u32
+constexpr size_t kOffFrameIndex = 40;     // i64
+constexpr size_t kOffPosition = 48;       // 3 x f64
+constexpr size_t kOffView = 72;           // 3 x f64
+constexpr size_t kOffUp = 96;             // 3 x f64
+constexpr size_t kHeaderBytes = 120;
+constexpr size_t kCrcBytes = 4;
+
+// Face order codes.
+constexpr uint8_t kFaceOrderNone = 0;    // a single image
+constexpr uint8_t kFaceOrderOpenGL = 1;  // +X, -X, +Y, -Y, +Z, -Z (Local: the first five)
+
+void putU8(std::string& out, uint8_t v) {
+    out.push_back(static_cast<char>(v));
+}
+void putU32(std::string& out, uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+}
+void putU64(std::string& out, uint64_t v) {
+    for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+}
+void putF64(std::string& out, double d) {
+    uint64_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    putU64(out, bits);
+}
+void putVec(std::string& out, const glm::dvec3& v) {
+    putF64(out, v.x);
+    putF64(out, v.y);
+    putF64(out, v.z);
+}
+void patchU64(std::string& out, size_t at, uint64_t v) {
+    for (int i = 0; i < 8; ++i) out[at + i] = static_cast<char>((v >> (8 * i)) & 0xFF);
+}
+
+// Callers check bounds first.
+const uint8_t* bytesOf(const std::string& s) {
+    return reinterpret_cast<const uint8_t*>(s.data());
+}
+uint32_t getU32(const std::string& s, size_t at) {
+    const uint8_t* p = bytesOf(s) + at;
+    uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(p[i]) << (8 * i);
+    return v;
+}
+uint64_t getU64(const std::string& s, size_t at) {
+    const uint8_t* p = bytesOf(s) + at;
+    uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(p[i]) << (8 * i);
+    return v;
+}
+double getF64(const std::string& s, size_t at) {
+    uint64_t bits = getU64(s, at);
+    double d;
+    std::memcpy(&d, &bits, sizeof d);
+    return d;
+}
+glm::dvec3 getVec(const std::string& s, size_t at) {
+    return {getF64(s, at), getF64(s, at + 8), getF64(s, at + 16)};
+}
+
+std::string hex32(uint32_t v) {
+    std::ostringstream os;
+    os << "0x" << std::hex << v;
+    return os.str();
+}
+
+std::string frameTypeName(VismapFrameType t) {
+    switch (t) {
+        case VismapFrameType::Image:
+            return "image";
+        case VismapFrameType::Local:
+            return "local";
+        case VismapFrameType::Global:
+            return "global";
+    }
+    return "frame type " + std::to_string(static_cast<int>(t));
+}
+
+std::array<uint32_t, 256> makeCrcTable() {
+    std::array<uint32_t, 256> table{};
+    for (uint32_t n = 0; n < 256; ++n) {
+        uint32_t c = n;
+        for (int k = 0; k < 8; ++k) c = (c & 1) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
+        table[n] = c;
+    }
+    return table;
+}
+
+// Header checks shared by the writer (offsets not reported) and the reader (offsets of the
+// fields in the file).
+void checkHeader(const VismapHeader& h, const std::string& name, bool inFile) {
+    auto fail = [&](size_t offset, const std::string& reason) {
+        throw VismapError(name, inFile ? offset : VismapError::kNoOffset, reason);
+    };
+    if (h.version != kVismapVersion)
+        fail(kOffVersion, "format version " + std::to_string(h.version) +
+                              " cannot be written (this code writes version " +
+                              std::to_string(kVismapVersion) + ")");
+    const uint8_t type = static_cast<uint8_t>(h.frameType);
+    if (type > static_cast<uint8_t>(VismapFrameType::Global))
+        fail(kOffFrameType,
+             "unknown frame type " + std::to_string(type) + " (0 = image, 1 = local, 2 = global)");
+    const uint8_t encoding = static_cast<uint8_t>(h.texelEncoding);
+    if (h.texelEncoding == VismapTexelEncoding::Coverage16)
+        fail(kOffTexelEncoding,
+             "texel encoding 1 (16-bit quantized coverage) is reserved for a later version and "
+             "not supported; only texel encoding 0 (binary run-length) is");
+    if (h.texelEncoding != VismapTexelEncoding::BinaryRle)
+        fail(kOffTexelEncoding, "unknown texel encoding " + std::to_string(encoding) +
+                                    "; only texel encoding 0 (binary run-length) is supported");
+    if (h.flags & kVismapReservedFlagsMask)
+        fail(kOffFlags, "reserved flag bits " + hex32(h.flags & kVismapReservedFlagsMask) +
+                            " are set (version " + std::to_string(kVismapVersion) +
+                            " defines none)");
+    if (h.width < 1 || h.width > kVismapMaxSide)
+        fail(kOffWidth, "width " + std::to_string(h.width) + " is outside [1, " +
+                            std::to_string(kVismapMaxSide) + "]");
+    if (h.height < 1 || h.height > kVismapMaxSide)
+        fail(kOffHeight, "height " + std::to_string(h.height) + " is outside [1, " +
+                             std::to_string(kVismapMaxSide) + "]");
+    if (uint64_t(h.width) * h.height > kVismapMaxTexelsPerFace)
+        fail(kOffWidth, std::to_string(h.width) + " x " + std::to_string(h.height) +
+                            " texels per face exceed the limit of 16384 x 16384");
+    if (h.frameType != VismapFrameType::Image) {
+        if (h.width != h.height)
+            fail(kOffHeight, "a " + frameTypeName(h.frameType) + " frame has square faces, not " +
+                                 std::to_string(h.width) + " x " + std::to_string(h.height));
+        if (h.frameType == VismapFrameType::Local && h.width % 2 != 0)
+            fail(kOffWidth,
+                 "a local hemicube needs an even resolution (the horizon falls on a "
+                 "texel edge), not " +
+                     std::to_string(h.width));
+    }
+    const uint32_t faces = vismapFaceCount(h.frameType);
+    if (h.faceCount != faces)
+        fail(kOffFaceCount, "a " + frameTypeName(h.frameType) + " frame has " +
+                                std::to_string(faces) + " face(s), not " +
+                                std::to_string(h.faceCount));
+    auto finite = [](const glm::dvec3& v) {
+        return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    };
+    if (!finite(h.position)) fail(kOffPosition, "the frame position is not finite");
+    if (!finite(h.view)) fail(kOffView, "the frame view vector is not finite");
+    if (!finite(h.up)) fail(kOffUp, "the frame up vector is not finite");
+}
+
+std::string encodeImpl(const Vismap& map, const std::string& name) {
+    const VismapHeader& h = map.header;
+    checkHeader(h, name, false);
+    if (map.faces.size() != h.faceCount)
+        throw VismapError(name, VismapError::kNoOffset,
+                          "the header declares " + std::to_string(h.faceCount) +
+                              " face(s) but the map holds " + std::to_string(map.faces.size()));
+    const size_t texels = size_t(h.width) * h.height;
+    for (size_t f = 0; f < map.faces.size(); ++f) {
+        const std::vector<uint8_t>& face = map.faces[f];
+        const char* faceName = vismapFaceName(h.frameType, static_cast<int>(f));
+        if (face.size() != texels)
+            throw VismapError(name, VismapError::kNoOffset,
+                              std::string("face ") + faceName + " holds " +
+                                  std::to_string(face.size()) + " texels, not " +
+                                  std::to_string(h.width) + " x " + std::to_string(h.height));
+        for (size_t k = 0; k < texels; ++k)
+            if (face[k] > 1)
+                throw VismapError(name, VismapError::kNoOffset,
+                                  std::string("face ") + faceName + " texel (" +
+                                      std::to_string(k % h.width) + ", " +
+                                      std::to_string(k / h.width) + ") is " +
+                                      std::to_string(face[k]) + ", not 0 or 1");
+    }
+
+    std::string out;
+    out.append(reinterpret_cast<const char*>(kMagic), sizeof kMagic);
+    putU32(out, h.version);
+    putU32(out, h.flags);
+    putU64(out, 0);  // file size, patched below
+    putU8(out, static_cast<uint8_t>(h.frameType));
+    putU8(out, static_cast<uint8_t>(vismapLayout(h.frameType)));
+    putU8(out, h.frameType == VismapFrameType::Image ? kFaceOrderNone : kFaceOrderOpenGL);
+    putU8(out, static_cast<uint8_t>(h.texelEncoding));
+    putU32(out, h.width);
+    putU32(out, h.height);
+    putU32(out, h.faceCount);
+    putU64(out, static_cast<uint64_t>(h.frameIndex));
+    putVec(out, h.position);
+    putVec(out, h.view);
+    putVec(out, h.up);
+
+    std::vector<uint8_t> masked, stream;
+    for (size_t f = 0; f < map.faces.size(); ++f) {
+        const uint8_t* texelData = map.faces[f].data();
+        if (h.frameType == VismapFrameType::Local) {
+            const TexelRange above = localTexelRange(static_cast<CubeFace>(f), int(h.width));
+            if (above.count() != int64_t(texels)) {
+                masked = map.faces[f];
+                for (int j = 0; j < int(h.height); ++j)
+                    for (int i = 0; i < int(h.width); ++i)
+                        if (!above.contains(i, j)) masked[size_t(j) * h.width + i] = 0;
+                texelData = masked.data();
+            }
+        }
+        stream.clear();
+        rleEncodeAppend(texelData, texels, stream);
+        putU32(out, static_cast<uint32_t>(stream.size()));
+        out.append(reinterpret_cast<const char*>(stream.data()), stream.size());
+    }
+    patchU64(out, kOffFileSize, out.size() + kCrcBytes);
+    putU32(out, crc32Ieee(out.data(), out.size()));
+    return out;
+}
+
+}  // namespace
+
+// ---- Public API -------------------------------------------------------------------------------
+
+VismapError::VismapError(const std::string& name, uint64_t offset, const std::string& reason)
+    : std::runtime_error(
+          name + ": " +
+          (offset == kNoOffset ? std::string() : "byte " + std::to_string(offset) + ": ") + reason),
+      name_(name),
+      offset_(offset),
+      reason_(reason) {}
+
+const char* vismapFaceName(VismapFrameType type, int face) {
+    if (type == VismapFrameType::Image) return "image";
+    std::optional<CubeFace> cubeFace = cubeFaceFromIndex(face);
+    return cubeFace ? cubeFaceName(*cubeFace) : "?";
+}
+
+uint32_t vismapFaceCount(VismapFrameType type) {
+    switch (type) {
+        case VismapFrameType::Image:
+            return 1;
+        case VismapFrameType::Local:
+            return kLocalFaceCount;
+        case VismapFrameType::Global:
+            return kCubeFaceCount;
+    }
+    return 0;
+}
+
+VismapLayout vismapLayout(VismapFrameType type) {
+    return type == VismapFrameType::Image ? VismapLayout::Image : VismapLayout::CubeFaces;
+}
+
+Vismap makeVismap(VismapFrameType type, uint32_t width, uint32_t height, uint8_t fill) {
+    Vismap map;
+    map.header.frameType = type;
+    map.header.width = width;
+    map.header.height = height;
+    map.header.faceCount = vismapFaceCount(type);
+    checkHeader(map.header, "makeVismap", false);
+    map.faces.assign(map.header.faceCount, std::vector<uint8_t>(size_t(width) * height, fill));
+    return map;
+}
+
+void vismapClearBelowHorizon(Vismap& map) {
+    if (map.header.frameType != VismapFrameType::Local) return;
+    const int R = static_cast<int>(map.header.width);  // <= 16384: within the limits
+    for (size_t f = 0; f < map.faces.size() && f < size_t(kLocalFaceCount); ++f) {
+        const TexelRange above = localTexelRange(static_cast<CubeFace>(f), R);
+        std::vector<uint8_t>& face = map.faces[f];
+        for (int j = 0; j < R; ++j)
+            for (int i = 0; i < R; ++i)
+                if (!above.contains(i, j)) face[size_t(j) * R + i] = 0;
+    }
+}
+
+void validateVismapHeader(const VismapHeader& header, const std::string& name) {
+    checkHeader(header, name, false);
+}
+
+std::string encodeVismap(const Vismap& map) {
+    return encodeImpl(map, "vismap writer");
+}
+
+VismapFileInfo inspectVismap(const std::string& bytes, const std::string& name) {
+    const size_t size = bytes.size();
+    const uint8_t* p = bytesOf(bytes);
+    auto fail = [&](uint64_t offset, const std::string& reason) {
+        throw VismapError(name, offset, reason);
+    };
+    const std::string minimum = std::to_string(kHeaderBytes + kCrcBytes);
+
+    // Magic and version first: nothing else is meaningful in a file that is not ours or newer.
+    const size_t magicBytes = size < sizeof kMagic ? size : sizeof kMagic;
+    if (std::memcmp(p, kMagic, magicBytes) != 0)
+        fail(0,
+             "not a vismap file (bad magic; expected 89 56 49 53 4D 41 50 0A, \"\\x89VISMAP\\n\")");
+    if (size < kOffFileSize + 8)
+        fail(size, "truncated: the file is " + std::to_string(size) +
+                       " bytes, shorter than the smallest vismap file (" + minimum + " bytes)");
+    const uint32_t version = getU32(bytes, kOffVersion);
+    if (version == 0) fail(kOffVersion, "invalid format version 0");
+    if (version > kVismapVersion)
+        fail(kOffVersion, "format version " + std::to_string(version) +
+                              " is newer than this reader, which reads version " +
+                              std::to_string(kVismapVersion));
+
+    // The declared size detects truncation and trailing bytes; then the CRC covers the rest.
+    const uint64_t declared = getU64(bytes, kOffFileSize);
+    if (declared < kHeaderBytes + kCrcBytes)
+        fail(kOffFileSize, "declared file size " + std::to_string(declared) +
+                               " is smaller than the smallest vismap file (" + minimum + " bytes)");
+    if (size < declared)
+        fail(size, "truncated: the file has " + std::to_string(size) + " of its " +
+                       std::to_string(declared) + " bytes");
+    if (size > declared)
+        fail(declared, std::to_string(size - declared) +
+                           " unexpected byte(s) after the end of the file (its header declares " +
+                           std::to_string(declared) + " bytes)");
+    const size_t crcAt = size - kCrcBytes;
+    const uint32_t stored = getU32(bytes, crcAt);
+    const uint32_t computed = crc32Ieee(p, crcAt);
+    if (stored != computed)
+        fail(crcAt, "checksum mismatch (stored " + hex32(stored) + ", computed " + hex32(computed) +
+                        "): the file is corrupt");
+
+    VismapFileInfo info;
+    info.fileBytes = size;
+    VismapHeader& h = info.header;
+    h.version = version;
+    h.flags = getU32(bytes, kOffFlags);
+    const uint8_t type = p[kOffFrameType];
+    if (type > static_cast<uint8_t>(VismapFrameType::Global))
+        fail(kOffFrameType,
+             "unknown frame type " + std::to_string(type) + " (0 = image, 1 = local, 2 = global)");
+    h.frameType = static_cast<VismapFrameType>(type);
+    h.texelEncoding = static_cast<VismapTexelEncoding>(p[kOffTexelEncoding]);
+    h.width = getU32(bytes, kOffWidth);
+    h.height = getU32(bytes, kOffHeight);
+    h.faceCount = getU32(bytes, kOffFaceCount);
+    h.frameIndex = static_cast<int64_t>(getU64(bytes, kOffFrameIndex));
+    h.position = getVec(bytes, kOffPosition);
+    h.view = getVec(bytes, kOffView);
+    h.up = getVec(bytes, kOffUp);
+    checkHeader(h, name, true);
+    const uint8_t layout = p[kOffLayout];
+    if (layout != static_cast<uint8_t>(vismapLayout(h.frameType)))
+        fail(kOffLayout, "layout " + std::to_string(layout) + " does not match a " +
+                             frameTypeName(h.frameType) + " frame (0 = image, 1 = cube faces)");
+    const uint8_t order = p[kOffFaceOrder];
+    const uint8_t expectedOrder =
+        h.frameType == VismapFrameType::Image ? kFaceOrderNone : kFaceOrderOpenGL;
+    if (order != expectedOrder)
+        fail(kOffFaceOrder, "face order code " + std::to_string(order) + " does not match a " +
+                                frameTypeName(h.frameType) +
+                                " frame (0 = single image, 1 = +X -X +Y -Y +Z -Z)");
+
+    size_t pos = kHeaderBytes;
+    for (uint32_t f = 0; f < h.faceCount; ++f) {
+        const std::string faceName = std::string("face ") + vismapFaceName(h.frameType, int(f));
+        if (crcAt - pos < 4) fail(pos, faceName + ": its length runs into the checksum");
+        const uint32_t length = getU32(bytes, pos);
+        pos += 4;
+        if (length > crcAt - pos)
+            fail(pos - 4, faceName + ": its stream of " + std::to_string(length) +
+                              " bytes runs past the end of the data (" +
+                              std::to_string(crcAt - pos) + " remain)");
+        info.faceOffsets.push_back(pos);
+        info.faceBytes.push_back(length);
+        pos += length;
+    }
+    if (pos != crcAt)
+        fail(pos, std::to_string(crcAt - pos) + " unexpected byte(s) after the last face");
+    return info;
+}
+
+Vismap decodeVismap(const std::string& bytes, const std::string& name) {
+    VismapFileInfo info = inspectVismap(bytes, name);
+    Vismap map;
+    map.header = info.header;
+    const VismapHeader& h = map.header;
+    const size_t texels = size_t(h.width) * h.height;  // within the limit: checked
+    auto faceName = [&](uint32_t f) {
+        return std::string("face ") + vismapFaceName(h.frameType, int(f));
+    };
+    // Every stream is validated before any texel is allocated, so a damaged or hostile file
+    // never costs more memory than its own bytes.
+    for (uint32_t f = 0; f < h.faceCount; ++f) {
+        try {
+            rleValidate(bytesOf(bytes) + info.faceOffsets[f], info.faceBytes[f], texels);
+        } catch (const RleError& e) {
+            throw VismapError(name, info.faceOffsets[f] + e.offset(),
+                              faceName(f) + ": " + e.reason());
+        }
+    }
+    map.faces.resize(h.faceCount);
+    for (uint32_t f = 0; f < h.faceCount; ++f) {
+        std::vector<uint8_t>& face = map.faces[f];
+        face.resize(texels);
+        rleDecode(bytesOf(bytes) + info.faceOffsets[f], info.faceBytes[f], texels, face.data());
+        if (h.frameType == VismapFrameType::Local) {
+            const TexelRange above = localTexelRange(static_cast<CubeFace>(f), int(h.width));
+            for (int j = 0; j < int(h.height); ++j)
+                for (int i = 0; i < int(h.width); ++i)
+                    if (face[size_t(j) * h.width + i] && !above.contains(i, j))
+                        throw VismapError(name, info.faceOffsets[f],
+                                          faceName(f) + ": texel (" + std::to_string(i) + ", " +
+                                              std::to_string(j) +
+                                              ") lies below the horizon but is stored as 1");
+        }
+    }
+    return map;
+}
+
+void writeVismapFile(const std::string& path, const Vismap& map) {
+    const std::string bytes = encodeImpl(map, path);
+    try {
+        writeFileAtomically(path, bytes);
+    } catch (const std::runtime_error& e) {
+        throw VismapError(path, VismapError::kNoOffset, e.what());
+    }
+}
+
+Vismap readVismapFile(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw VismapError(path, VismapError::kNoOffset, "cannot read: it is a directory");
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw VismapError(path, VismapError::kNoOffset,
+                          std::string("cannot open: ") + std::strerror(errno));
+    std::string bytes;
+    char buffer[1 << 16];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0)
+        bytes.append(buffer, static_cast<size_t>(in.gcount()));
+    if (in.bad())
+        throw VismapError(path, VismapError::kNoOffset,
+                          std::string("cannot read: ") + std::strerror(errno));
+    return decodeVismap(bytes, path);
+}
+
+uint32_t crc32Ieee(const void* data, size_t size, uint32_t crc) {
+    static const std::array<uint32_t, 256> table = makeCrcTable();
+    const uint8_t* p = static_cast<const uint8_t*>(data);
+    uint32_t c = crc ^ 0xFFFFFFFFu;
+    for (size_t i = 0; i < size; ++i) c = table[(c ^ p[i]) & 0xFF] ^ (c >> 8);
+    return c ^ 0xFFFFFFFFu;
+}
+
+}  // namespace pbrt
