@@ -5,25 +5,31 @@
 //   pbrt-vismap stats [--json] FILE...         visible fractions (exact texel weights)
 //   pbrt-vismap diff [options] A B             two files, or two directories of vismaps
 //   pbrt-vismap ply SCENE SHAPE BASE OUT.ply   per-vertex fractions of a sequence as a PLY mesh
+//   pbrt-vismap render SCENE SHAPE BASE OUT.png  a picture of the mesh coloured by them
 //
 // Exit status: 0 success, 1 a bad file or a difference above tolerance, 2 usage error.
 #include <dirent.h>
 #include <sys/stat.h>
 
 #include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/camera_util.h"
 #include "core/error.h"
 #include "core/hemicube.h"
 #include "core/image_io.h"
 #include "core/parser.h"
+#include "core/plugin_registry.h"
 #include "core/shapes.h"
 #include "core/stats.h"
 #include "core/vismap.h"
@@ -48,6 +54,9 @@ constexpr const char* kUsage = R"(usage: pbrt-vismap COMMAND ...
   ply SCENE SHAPE BASE OUT.ply  writes the mesh of shape number SHAPE (0-based, file order) of
                                 SCENE with per-vertex visible fractions read from the sequence
                                 BASE (base.ext -> base.<vertex>.ext) as attributes and colours
+  render [--size WxH] [--up X Y Z] SCENE SHAPE BASE OUT.png
+                                a picture of that mesh coloured by cosine-weighted visible
+                                fraction (dark blue 0 ... yellow 1), seen from above (--up)
 
 exit status: 0 success, 1 bad file or difference above tolerance, 2 usage error
 )";
@@ -277,21 +286,63 @@ glm::vec3 ramp(double v) {
     return stops[k] * (1 - f) + stops[k + 1] * f;
 }
 
-int ply(const std::string& scenePath, int shape, const std::string& base, const std::string& out) {
+// The mesh whose vertices a sequence rendered: its first sourceVertexCount vertices (for a
+// subdivision surface the limit positions of the control vertices, triangulated by the control
+// mesh), with each vertex's fractions read from BASE.<vertex>.ext. A vertex without a file (one
+// the sequence skipped: no normal) has NaN fractions.
+struct VertexResults {
+    std::vector<glm::vec3> positions;
+    std::vector<uint32_t> indices;
+    std::vector<pbrt::VisibleFractions> fractions;
+};
+
+VertexResults loadVertexResults(const std::string& scenePath, int shape, const std::string& base) {
     pbrt::Diagnostics quiet([](const std::string&) {});
     pbrt::SceneDescription d = pbrt::parseSceneFile(scenePath, quiet);
     pbrt::Geometry g = pbrt::buildGeometry(d, quiet);
     const pbrt::TriangleMesh* mesh = nullptr;
     for (const pbrt::TriangleMesh& m : g.meshes)
         if (m.origin.shapeIndex == shape) mesh = &m;
-    if (!mesh)
+    if (!mesh || mesh->sourceVertexCount == 0)
         throw std::runtime_error("shape " + std::to_string(shape) + " of '" + scenePath +
-                                 "' is not a triangle mesh");
-    const size_t n = mesh->positions.size();
-    std::vector<pbrt::VisibleFractions> fractions(n);
-    for (size_t v = 0; v < n; ++v)
-        fractions[v] = pbrt::visibleFractions(
-            pbrt::readVismapFile(pbrt::insertFileSuffix(base, "." + std::to_string(v))));
+                                 "' is not a mesh with source vertices");
+    VertexResults r;
+    const size_t n = mesh->sourceVertexCount;
+    r.positions.assign(mesh->positions.begin(), mesh->positions.begin() + n);
+    bool own =
+        std::all_of(mesh->indices.begin(), mesh->indices.end(), [&](uint32_t i) { return i < n; });
+    if (own) {
+        r.indices = mesh->indices;
+    } else {  // subdivided: triangulate by the control mesh
+        for (double v : d.shapes[shape].params.find("indices")->numbers)
+            r.indices.push_back(static_cast<uint32_t>(v));
+    }
+    r.fractions.resize(n);
+    size_t missing = 0;
+    for (size_t v = 0; v < n; ++v) {
+        std::string path = pbrt::insertFileSuffix(base, "." + std::to_string(v));
+        struct stat st;
+        if (::stat(path.c_str(), &st) != 0) {
+            r.fractions[v] = {std::nan(""), std::nan("")};
+            ++missing;
+            continue;
+        }
+        r.fractions[v] = pbrt::visibleFractions(pbrt::readVismapFile(path));
+    }
+    if (missing == n) throw std::runtime_error("no vismap files " + base + " (base.<vertex>.ext)");
+    if (missing > 0)
+        std::cerr << "pbrt-vismap: warning: " << missing << " of " << n
+                  << " vertices have no vismap (skipped by the sequence); shown grey\n";
+    return r;
+}
+
+glm::vec3 fractionColour(double f) {
+    return std::isfinite(f) ? ramp(f) : glm::vec3(0.6f);
+}
+
+int ply(const std::string& scenePath, int shape, const std::string& base, const std::string& out) {
+    VertexResults r = loadVertexResults(scenePath, shape, base);
+    const size_t n = r.positions.size();
     std::ostringstream s;
     s << "ply\nformat binary_little_endian 1.0\ncomment pbrt-vismap: per-vertex visible "
          "fractions of "
@@ -300,31 +351,108 @@ int ply(const std::string& scenePath, int shape, const std::string& base, const 
          "property uchar red\nproperty uchar green\nproperty uchar blue\n"
          "property float visible_fraction\nproperty float cosine_weighted_visible_fraction\n"
          "element face "
-      << mesh->triangleCount() << "\nproperty list uchar int vertex_indices\nend_header\n";
+      << r.indices.size() / 3 << "\nproperty list uchar int vertex_indices\nend_header\n";
     auto put = [&](const void* p, size_t size) {  // the host is little-endian (x86-64, arm64)
         s.write(static_cast<const char*>(p), static_cast<std::streamsize>(size));
     };
     for (size_t v = 0; v < n; ++v) {
-        put(&mesh->positions[v], 12);
-        glm::vec3 c = ramp(fractions[v].cosineWeighted);
+        put(&r.positions[v], 12);
+        glm::vec3 c = fractionColour(r.fractions[v].cosineWeighted);
         uint8_t rgb[3] = {static_cast<uint8_t>(std::lround(c.x * 255)),
                           static_cast<uint8_t>(std::lround(c.y * 255)),
                           static_cast<uint8_t>(std::lround(c.z * 255))};
         put(rgb, 3);
-        float f[2] = {static_cast<float>(fractions[v].visible),
-                      static_cast<float>(fractions[v].cosineWeighted)};
+        float f[2] = {static_cast<float>(r.fractions[v].visible),
+                      static_cast<float>(r.fractions[v].cosineWeighted)};
         put(f, 8);
     }
-    for (size_t t = 0; t < mesh->triangleCount(); ++t) {
+    for (size_t t = 0; t + 2 < r.indices.size(); t += 3) {
         uint8_t three = 3;
         put(&three, 1);
-        int32_t idx[3] = {static_cast<int32_t>(mesh->indices[3 * t]),
-                          static_cast<int32_t>(mesh->indices[3 * t + 1]),
-                          static_cast<int32_t>(mesh->indices[3 * t + 2])};
+        int32_t idx[3] = {static_cast<int32_t>(r.indices[t]),
+                          static_cast<int32_t>(r.indices[t + 1]),
+                          static_cast<int32_t>(r.indices[t + 2])};
         put(idx, 12);
     }
     pbrt::writeFileAtomically(out, s.str());
     std::cout << "wrote " << out << " (" << n << " vertices)\n";
+    return 0;
+}
+
+// A picture of the mesh coloured by cosine-weighted visible fraction (interpolated across
+// triangles), lit by a headlight so the shape reads; ray cast through the embree plugin.
+int render(const std::string& scenePath, int shape, const std::string& base, const std::string& out,
+           int width, int height, const glm::dvec3& up) {
+    VertexResults r = loadVertexResults(scenePath, shape, base);
+    pbrt::Geometry geometry;
+    pbrt::TriangleMesh mesh;
+    mesh.positions = r.positions;
+    mesh.indices = r.indices;
+    mesh.sourceVertexCount = r.positions.size();
+    geometry.meshes.push_back(mesh);
+
+    pbrt::PluginRegistry registry;
+    const pbrt::LoadedModule& module = registry.load(pbrt::PluginCategory::Accelerator, "embree");
+    pbrt::Diagnostics quiet([](const std::string&) {});
+    pbrt::SceneDescription none;
+    pbrt::ParamSet noParams;
+    pbrt::PluginParams params(noParams, *module.info, {});
+    pbrt::CreateContext context{quiet, none, {}, pbrt::Mat4(1.0)};
+    std::unique_ptr<pbrt::Plugin> plugin = module.manifest->create(params, context);
+    auto* accelerator = dynamic_cast<pbrt::Accelerator*>(plugin.get());
+    accelerator->build(geometry);
+
+    pbrt::Bounds3 b = geometry.bounds();
+    glm::dvec3 centre = 0.5 * (b.lower + b.upper);
+    double radius = 0.5 * glm::length(b.upper - b.lower);
+    glm::dvec3 u = glm::normalize(up);
+    glm::dvec3 side, front;
+    pbrt::orthonormalBasis(u, &side, &front);
+    glm::dvec3 eye = centre + radius * 2.4 * glm::normalize(0.55 * u + 0.8 * side + 0.9 * front);
+    pbrt::Mat4 worldToCamera;
+    pbrt::lookAtMatrix(eye, centre, u, &worldToCamera);
+    pbrt::Mat4 cameraToWorld = glm::inverse(worldToCamera);
+    const double tanHalf = std::tan(0.5 * 28.0 * M_PI / 180.0);
+    const double aspect = static_cast<double>(width) / height;
+
+    pbrt::RGBImage image;
+    image.width = width;
+    image.height = height;
+    image.pixels.assign(static_cast<size_t>(width) * height, glm::vec3(0.0f));
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            glm::vec3 sum(0.0f);
+            for (int sy = 0; sy < 2; ++sy)
+                for (int sx = 0; sx < 2; ++sx) {
+                    double px = (x + 0.25 + 0.5 * sx) / width * 2 - 1;
+                    double py = 1 - (y + 0.25 + 0.5 * sy) / height * 2;
+                    glm::dvec3 d(px * tanHalf * (aspect > 1 ? aspect : 1),
+                                 py * tanHalf / (aspect > 1 ? 1 : aspect), 1.0);
+                    pbrt::Ray ray = pbrt::cameraToWorldRay(cameraToWorld, glm::dvec3(0.0), d);
+                    pbrt::Hit hit;
+                    if (!accelerator->intersect(ray, &hit)) {
+                        sum += glm::vec3(0.96f);
+                        continue;
+                    }
+                    uint32_t i0 = r.indices[3 * hit.triangle], i1 = r.indices[3 * hit.triangle + 1],
+                             i2 = r.indices[3 * hit.triangle + 2];
+                    glm::dvec3 a(r.positions[i0]), bb(r.positions[i1]), c(r.positions[i2]);
+                    glm::dvec3 p =
+                        glm::dvec3(ray.origin) + double(hit.t) * glm::dvec3(ray.direction);
+                    glm::dvec3 n = glm::cross(bb - a, c - a);
+                    double area = glm::dot(n, n);
+                    double w1 = area > 0 ? glm::dot(glm::cross(p - a, c - a), n) / area : 0;
+                    double w2 = area > 0 ? glm::dot(glm::cross(bb - a, p - a), n) / area : 0;
+                    double w0 = 1 - w1 - w2;
+                    auto value = [&](uint32_t v) { return r.fractions[v].cosineWeighted; };
+                    double f = w0 * value(i0) + w1 * value(i1) + w2 * value(i2);
+                    double light = std::abs(glm::dot(glm::normalize(n), glm::dvec3(ray.direction)));
+                    sum += fractionColour(f) * static_cast<float>(0.35 + 0.65 * light);
+                }
+            image.at(x, y) = sum * 0.25f;
+        }
+    pbrt::writePNG(out, image);
+    std::cout << "wrote " << out << "\n";
     return 0;
 }
 
@@ -351,6 +479,30 @@ int run(const std::vector<std::string>& a) {
         return stats(rest, json);
     }
     if (cmd == "diff") return diff(rest);
+    if (cmd == "render") {
+        int width = 640, height = 480;
+        glm::dvec3 up(0, 1, 0);
+        std::vector<std::string> positional;
+        for (size_t i = 0; i < rest.size(); ++i) {
+            if (rest[i] == "--size" && i + 1 < rest.size()) {
+                if (std::sscanf(rest[++i].c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
+                    height < 1 || width > 8192 || height > 8192)
+                    throw Usage("render: --size needs WxH, for example 640x480");
+            } else if (rest[i] == "--up" && i + 3 < rest.size()) {
+                up = {std::stod(rest[i + 1]), std::stod(rest[i + 2]), std::stod(rest[i + 3])};
+                i += 3;
+                if (!(glm::length(up) > 0)) throw Usage("render: --up needs a non-zero vector");
+            } else {
+                positional.push_back(rest[i]);
+            }
+        }
+        if (positional.size() != 4) throw Usage("render needs SCENE SHAPE BASE OUT.png");
+        char* end = nullptr;
+        long shape = std::strtol(positional[1].c_str(), &end, 10);
+        if (*end != 0 || shape < 0) throw Usage("render: SHAPE must be a shape number");
+        return render(positional[0], static_cast<int>(shape), positional[2], positional[3], width,
+                      height, up);
+    }
     if (cmd == "ply") {
         if (rest.size() != 4) throw Usage("ply needs SCENE SHAPE BASE OUT.ply");
         char* end = nullptr;

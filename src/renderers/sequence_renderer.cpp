@@ -41,8 +41,8 @@ class SequenceRenderer final : public Renderer {
              {"string", "orientation", "auto",
               "with meshshape, which way the normals point: \"auto\" keeps normals the file "
               "gives and otherwise orients the area-weighted ones outwards (flipped when the "
-              "mesh's signed volume is negative), \"file\" keeps the winding's, \"flip\" "
-              "reverses them"},
+              "mesh clearly encloses a negative volume; open surfaces keep their winding), "
+              "\"file\" keeps the winding's, \"flip\" reverses them"},
              {"integer", "frames", "",
               "A B: render only frames A <= i < B (--frames A:B on "
               "the command line overrides it)"}},
@@ -196,21 +196,28 @@ class SequenceRenderer final : public Renderer {
         return true;
     }
 
-    // Six times the signed volume enclosed by the triangles (about the centroid, so that open
-    // meshes far from the origin still give a meaningful sign): positive when the winding's
-    // normals point outwards.
-    static double signedVolume(const TriangleMesh& mesh) {
+    // Whether the winding's normals point into the mesh: its signed volume (about the
+    // centroid) is negative and clearly so. For open surfaces (a terrain, a sheet) the volume
+    // says nothing; below 5% of what a sphere of the same area gives, the winding is kept.
+    static bool windingPointsInwards(const TriangleMesh& mesh) {
         glm::dvec3 centre(0.0);
-        for (const glm::vec3& p : mesh.positions) centre += glm::dvec3(p);
+        Bounds3 bounds;
+        for (const glm::vec3& p : mesh.positions) {
+            centre += glm::dvec3(p);
+            bounds.extend(glm::dvec3(p));
+        }
         centre /= std::max<size_t>(1, mesh.positions.size());
-        double volume = 0;
+        double volume6 = 0, area2 = 0;
         for (size_t t = 0; t < mesh.triangleCount(); ++t) {
             glm::dvec3 a = glm::dvec3(mesh.positions[mesh.indices[3 * t]]) - centre;
             glm::dvec3 b = glm::dvec3(mesh.positions[mesh.indices[3 * t + 1]]) - centre;
             glm::dvec3 c = glm::dvec3(mesh.positions[mesh.indices[3 * t + 2]]) - centre;
-            volume += glm::dot(a, glm::cross(b, c));
+            volume6 += glm::dot(a, glm::cross(b, c));
+            area2 += glm::length(glm::cross(b - a, c - a));
         }
-        return volume;
+        double diagonal = glm::length(bounds.upper - bounds.lower);
+        // A sphere gives volume6 / (area2 * diagonal) = 1 / (2 sqrt 3) ~ 0.29.
+        return volume6 < 0 && -volume6 > 0.05 * 0.29 * area2 * diagonal;
     }
 
     void placementsFromMesh(const Geometry& geometry) {
@@ -236,8 +243,8 @@ class SequenceRenderer final : public Renderer {
                                   std::abs(bounds.upper.y), std::abs(bounds.upper.z)});
         double offset = normalOffset_ * extent;
         std::vector<glm::dvec3> normals = vertexNormals(*mesh);
-        bool flip = orientation_ == "flip" ||
-                    (orientation_ == "auto" && mesh->normals.empty() && signedVolume(*mesh) < 0);
+        bool flip = orientation_ == "flip" || (orientation_ == "auto" && mesh->normals.empty() &&
+                                               windingPointsInwards(*mesh));
         placements_.clear();
         for (size_t v = 0; v < mesh->sourceVertexCount; ++v) {
             glm::dvec3 n = flip ? -normals[v] : normals[v];
