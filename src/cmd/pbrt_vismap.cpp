@@ -43,8 +43,10 @@ using pbrt::VismapFrameType;
 constexpr const char* kUsage = R"(usage: pbrt-vismap COMMAND ...
 
   info FILE...                  header, sizes and per-face byte counts
-  decode FILE OUTPREFIX         OUTPREFIX.<face>.exr for each face (px nx py ny pz nz, or
-                                image) and OUTPREFIX.cross.exr/.png, the unfolded cube
+  decode [--scale N] FILE OUTPREFIX
+                                OUTPREFIX.<face>.exr for each face (px nx py ny pz nz, or
+                                image) and OUTPREFIX.cross.exr/.png, the unfolded cube (the
+                                PNG enlarged N times)
   stats [--json] FILE...        visible fraction (solid-angle weighted) and cosine-weighted
                                 visible fraction; --json prints one object per line per file
   diff [--max-texels N] [--max-fraction-diff X] A B
@@ -125,7 +127,7 @@ pbrt::RGBImage faceImage(const Vismap& m, int face) {
     return img;
 }
 
-int decode(const std::string& file, const std::string& prefix) {
+int decode(const std::string& file, const std::string& prefix, int scale) {
     Vismap m = pbrt::readVismapFile(file);
     if (m.header.frameType == VismapFrameType::Image) {
         pbrt::writeEXR(prefix + ".image.exr", faceImage(m, 0));
@@ -153,7 +155,13 @@ int decode(const std::string& file, const std::string& prefix) {
                 cross.at(cell[f][0] * R + i, cell[f][1] * R + j) = face.at(i, j);
     }
     pbrt::writeEXR(prefix + ".cross.exr", cross);
-    pbrt::writePNG(prefix + ".cross.png", cross);
+    pbrt::RGBImage shown = cross;  // the PNG is for looking at: enlarged, nearest texel
+    shown.width = cross.width * scale;
+    shown.height = cross.height * scale;
+    shown.pixels.resize(static_cast<size_t>(shown.width) * shown.height);
+    for (int y = 0; y < shown.height; ++y)
+        for (int x = 0; x < shown.width; ++x) shown.at(x, y) = cross.at(x / scale, y / scale);
+    pbrt::writePNG(prefix + ".cross.png", shown);
     std::cout << "wrote " << prefix << ".cross.exr and " << prefix << ".cross.png\n";
     return 0;
 }
@@ -408,7 +416,7 @@ int render(const std::string& scenePath, int shape, const std::string& base, con
     glm::dvec3 u = glm::normalize(up);
     glm::dvec3 side, front;
     pbrt::orthonormalBasis(u, &side, &front);
-    glm::dvec3 eye = centre + radius * 2.4 * glm::normalize(0.55 * u + 0.8 * side + 0.9 * front);
+    glm::dvec3 eye = centre + radius * 3.0 * glm::normalize(0.55 * u + 0.8 * side + 0.9 * front);
     pbrt::Mat4 worldToCamera;
     pbrt::lookAtMatrix(eye, centre, u, &worldToCamera);
     pbrt::Mat4 cameraToWorld = glm::inverse(worldToCamera);
@@ -469,8 +477,14 @@ int run(const std::vector<std::string>& a) {
         return info(rest);
     }
     if (cmd == "decode") {
-        if (rest.size() != 2) throw Usage("decode needs FILE OUTPREFIX");
-        return decode(rest[0], rest[1]);
+        int scale = 1;
+        if (rest.size() == 4 && rest[0] == "--scale") {
+            scale = std::atoi(rest[1].c_str());
+            if (scale < 1 || scale > 64) throw Usage("decode: --scale needs 1 to 64");
+            rest.erase(rest.begin(), rest.begin() + 2);
+        }
+        if (rest.size() != 2) throw Usage("decode needs [--scale N] FILE OUTPREFIX");
+        return decode(rest[0], rest[1], scale);
     }
     if (cmd == "stats") {
         bool json = !rest.empty() && rest[0] == "--json";
