@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/plugin.h"
 #include "core/transform.h"
 #include "core/vismap.h"
 
@@ -37,6 +38,38 @@ class VismapAccumulator {
     int faces_;
     std::vector<float> sum_;
     std::vector<uint32_t> count_;
+};
+
+// The frame of a vismap film: samples of face blocks (block.face) or of an image (face 0) go
+// to the texel under imageX/imageY; write() stores the binarized map as one vismap file.
+class VismapFilmFrame final : public FilmFrame {
+  public:
+    VismapFilmFrame(VismapFrameType type, uint32_t width, uint32_t height, std::string path,
+                    const FrameContext& frame)
+        : accumulator_(type, width, height),
+          image_(type == VismapFrameType::Image),
+          path_(std::move(path)),
+          cameraToWorld_(frame.cameraToWorld),
+          index_(frame.index) {}
+
+    void addBlock(const SampleBlock& block, const ValueBlock& values) override {
+        const int face = image_ ? 0 : block.face;
+        for (size_t k = 0; k < block.samples.size(); ++k)
+            accumulator_.add(face, static_cast<int>(block.samples[k].imageX),
+                             static_cast<int>(block.samples[k].imageY), values.values[k].x);
+    }
+
+    std::vector<std::string> write() override {
+        writeVismapFile(path_, accumulator_.finish(cameraToWorld_, index_));
+        return {path_};
+    }
+
+  private:
+    VismapAccumulator accumulator_;
+    bool image_;
+    std::string path_;
+    Mat4 cameraToWorld_;
+    int index_;
 };
 
 }  // namespace pbrt

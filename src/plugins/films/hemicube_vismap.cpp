@@ -51,36 +51,11 @@ class HemicubeVismapFilm final : public Film {
     }
 
     std::unique_ptr<FilmFrame> beginFrame(const FrameContext& frame) const override {
-        return std::make_unique<Frame>(*this, frame);
+        return std::make_unique<VismapFilmFrame>(
+            type_, resolution_, resolution_, insertFileSuffix(filename_, frame.fileSuffix), frame);
     }
 
   private:
-    class Frame final : public FilmFrame {
-      public:
-        Frame(const HemicubeVismapFilm& film, const FrameContext& frame)
-            : accumulator_(film.type_, film.resolution_, film.resolution_),
-              path_(insertFileSuffix(film.filename_, frame.fileSuffix)),
-              cameraToWorld_(frame.cameraToWorld),
-              index_(frame.index) {}
-
-        void addBlock(const SampleBlock& block, const ValueBlock& values) override {
-            for (size_t k = 0; k < block.samples.size(); ++k)
-                accumulator_.add(block.face, static_cast<int>(block.samples[k].imageX),
-                                 static_cast<int>(block.samples[k].imageY), values.values[k].x);
-        }
-
-        std::vector<std::string> write() override {
-            writeVismapFile(path_, accumulator_.finish(cameraToWorld_, index_));
-            return {path_};
-        }
-
-      private:
-        VismapAccumulator accumulator_;
-        std::string path_;
-        Mat4 cameraToWorld_;
-        int index_;
-    };
-
     int resolution_;
     std::string filename_;
     VismapFrameType type_;

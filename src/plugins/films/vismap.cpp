@@ -45,36 +45,12 @@ class VismapFilm final : public Film {
     ImageGeometry geometry() const override { return {width_, height_, 0, 0, width_, height_}; }
 
     std::unique_ptr<FilmFrame> beginFrame(const FrameContext& frame) const override {
-        return std::make_unique<Frame>(*this, frame);
+        return std::make_unique<VismapFilmFrame>(VismapFrameType::Image, width_, height_,
+                                                 insertFileSuffix(filename_, frame.fileSuffix),
+                                                 frame);
     }
 
   private:
-    class Frame final : public FilmFrame {
-      public:
-        Frame(const VismapFilm& film, const FrameContext& frame)
-            : accumulator_(VismapFrameType::Image, film.width_, film.height_),
-              path_(insertFileSuffix(film.filename_, frame.fileSuffix)),
-              cameraToWorld_(frame.cameraToWorld),
-              index_(frame.index) {}
-
-        void addBlock(const SampleBlock& block, const ValueBlock& values) override {
-            for (size_t k = 0; k < block.samples.size(); ++k)
-                accumulator_.add(0, static_cast<int>(block.samples[k].imageX),
-                                 static_cast<int>(block.samples[k].imageY), values.values[k].x);
-        }
-
-        std::vector<std::string> write() override {
-            writeVismapFile(path_, accumulator_.finish(cameraToWorld_, index_));
-            return {path_};
-        }
-
-      private:
-        VismapAccumulator accumulator_;
-        std::string path_;
-        Mat4 cameraToWorld_;
-        int index_;
-    };
-
     int width_, height_;
     std::string filename_;
 };
