@@ -278,3 +278,78 @@ TEST(Loader, OnlyWhatTheSceneNamesIsLoadedAndNothingBuiltWithoutRays) {
 
 }  // namespace
 }  // namespace pbrt
+
+namespace pbrt {
+namespace {
+
+std::string loadError(const std::string& text) {
+    PluginRegistry registry;
+    Diagnostics diag([](const std::string&) {});
+    try {
+        SceneDescription d = parseSceneString(text, "compat.pbrt", diag, ".");
+        loadScene(d, registry, diag);
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(LoaderHemicube, SeedsFilmSequenceRendererNamesTheRendererDirective) {
+    std::string e = loadError("Film \"sequence_renderer\" \"point positions\" [0 0 0]\n");
+    EXPECT_NE(e.find("'sequence_renderer' is a renderer, not a film: name it with the Renderer "
+                     "directive (Renderer \"sequence_renderer\")"),
+              std::string::npos)
+        << e;
+}
+
+TEST(LoaderHemicube, ConflictsSayWhatToUse) {
+    const std::string world = "WorldBegin\nShape \"sphere\"\nWorldEnd\n";
+    std::string e = loadError("Sampler \"hemicube_sampler\"\nFilm \"hemicube_vismap\"\n" + world);
+    EXPECT_NE(e.find("sampler 'hemicube_sampler' needs a camera that provides 'hemicube-rays', "
+                     "but camera 'perspective' does not; use Camera \"hemicube_camera\""),
+              std::string::npos)
+        << e;
+    e = loadError("Camera \"hemicube_camera\"\nFilm \"hemicube_vismap\"\n" + world);
+    EXPECT_NE(e.find("camera 'hemicube_camera' needs a sampler that provides 'hemicube-faces', "
+                     "but sampler 'stratified' does not; use Sampler \"hemicube_sampler\""),
+              std::string::npos)
+        << e;
+    e = loadError("Camera \"hemicube_camera\"\nSampler \"hemicube_sampler\"\n" + world);
+    EXPECT_NE(e.find("needs a film that provides 'cube-faces', but film 'image' does not; use "
+                     "Film \"hemicube_vismap\""),
+              std::string::npos)
+        << e;
+    e = loadError("Camera \"hemicube_camera\"\nSampler \"hemicube_sampler\"\nFilm \"vismap\"\n" +
+                  world);
+    EXPECT_NE(e.find("film 'vismap' needs a camera that provides 'image-rays'"), std::string::npos)
+        << e;
+    // The working combinations load.
+    EXPECT_EQ(loadError("Camera \"hemicube_camera\"\nSampler \"hemicube_sampler\"\nFilm "
+                        "\"hemicube_vismap\"\n" +
+                        world),
+              "");
+    EXPECT_EQ(loadError("Camera \"hemisphere_camera\"\nFilm \"vismap\"\n" + world), "");
+    EXPECT_EQ(loadError("Camera \"hemicube_camera_global\"\nSampler \"hemicube_sampler\" "
+                        "\"integer xresolution\" 1 \"integer yresolution\" 1\nFilm "
+                        "\"film_noop\"\n" +
+                        world),
+              "");
+}
+
+TEST(LoaderHemicube, SamplerTooCoarseForTheFilmIsAnError) {
+    std::string e = loadError(
+        "Camera \"hemicube_camera\"\nSampler \"hemicube_sampler\" \"integer xresolution\" 8 "
+        "\"integer yresolution\" 8\nFilm \"hemicube_vismap\" \"integer xresolution\" 16 "
+        "\"integer yresolution\" 16\nWorldBegin\nWorldEnd\n");
+    EXPECT_NE(e.find("8 samples per face side cannot fill a film of 16 texels per side"),
+              std::string::npos)
+        << e;
+    e = loadError(
+        "Camera \"hemicube_camera\"\nSampler \"hemicube_sampler\"\nFilm "
+        "\"hemicube_vismap\" \"integer xresolution\" 15 \"integer yresolution\" 15\n"
+        "WorldBegin\nWorldEnd\n");
+    EXPECT_NE(e.find("odd"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace pbrt
