@@ -45,11 +45,11 @@ const char* SceneBuilder::endName(BlockKind kind) {
 
 template <typename F>
 void SceneBuilder::updateTransforms(const SourceLocation& loc, const char* directive, F f) {
-    std::array<Mat4, 2> next = ctm_;
+    std::array<TransformPair, 2> next = ctm_;
     for (int i = 0; i < 2; ++i) {
         if (!(activeMask_ & (1u << i))) continue;
         next[i] = f(ctm_[i]);
-        if (!isFinite(next[i]))
+        if (!isFinite(next[i].m))
             throwSceneError(loc, std::string(directive) + ": non-finite transform");
     }
     ctm_ = next;
@@ -143,11 +143,11 @@ void SceneBuilder::colorSpace(const std::string& name, const SourceLocation&) {
 
 void SceneBuilder::camera(const std::string& type, ParamSet params, const SourceLocation& loc) {
     setPlugin(scene_.camera, "Camera", type, std::move(params), loc);
-    std::array<Mat4, 2> cameraToWorld = {glm::inverse(ctm_[0]), glm::inverse(ctm_[1])};
-    if (!isFinite(cameraToWorld[0]) || !isFinite(cameraToWorld[1]))
+    std::array<TransformPair, 2> cameraToWorld = {ctm_[0].inverted(), ctm_[1].inverted()};
+    if (!isFinite(cameraToWorld[0].m) || !isFinite(cameraToWorld[1].m))
         throwSceneError(loc, "Camera: the current transform is singular (cannot be inverted)");
-    scene_.camera.cameraToWorld = cameraToWorld[0];
-    scene_.camera.cameraToWorldEnd = cameraToWorld[1];
+    scene_.camera.cameraToWorld = cameraToWorld[0].m;
+    scene_.camera.cameraToWorldEnd = cameraToWorld[1].m;
     namedCoordinateSystems_["camera"] = cameraToWorld;
 }
 
@@ -188,24 +188,25 @@ void SceneBuilder::volumeIntegrator(const std::string& type, ParamSet params,
 // --- transforms ------------------------------------------------------------------------------
 
 void SceneBuilder::identity(const SourceLocation& loc) {
-    updateTransforms(loc, "Identity", [](const Mat4&) { return Mat4(1.0); });
+    updateTransforms(loc, "Identity", [](const TransformPair&) { return TransformPair{}; });
 }
 
 void SceneBuilder::translate(const Vec3& delta, const SourceLocation& loc) {
-    Mat4 m = translateMatrix(delta);
-    updateTransforms(loc, "Translate", [&](const Mat4& c) { return c * m; });
+    TransformPair t{translateMatrix(delta), translateMatrix(-delta)};
+    updateTransforms(loc, "Translate", [&](const TransformPair& c) { return c * t; });
 }
 
 void SceneBuilder::scale(const Vec3& s, const SourceLocation& loc) {
-    Mat4 m = scaleMatrix(s);
-    updateTransforms(loc, "Scale", [&](const Mat4& c) { return c * m; });
+    TransformPair t{scaleMatrix(s), scaleMatrix(1.0 / s)};
+    updateTransforms(loc, "Scale", [&](const TransformPair& c) { return c * t; });
 }
 
 void SceneBuilder::rotate(double degrees, const Vec3& axis, const SourceLocation& loc) {
     if (std::isfinite(degrees) && allFinite(axis) && !(glm::length(axis) > 0))
         throwSceneError(loc, "Rotate: the rotation axis has zero length");
     Mat4 m = rotateMatrix(degrees, axis);
-    updateTransforms(loc, "Rotate", [&](const Mat4& c) { return c * m; });
+    TransformPair t{m, glm::transpose(m)};
+    updateTransforms(loc, "Rotate", [&](const TransformPair& c) { return c * t; });
 }
 
 void SceneBuilder::lookAt(const Vec3& eye, const Vec3& look, const Vec3& up,
@@ -213,20 +214,22 @@ void SceneBuilder::lookAt(const Vec3& eye, const Vec3& look, const Vec3& up,
     if (!allFinite(eye) || !allFinite(look) || !allFinite(up))
         throwSceneError(loc, "LookAt: non-finite transform");
     if (eye == look) throwSceneError(loc, "LookAt: the eye and the look-at point are the same");
-    Mat4 m;
-    if (!lookAtMatrix(eye, look, up, &m))
+    TransformPair t;
+    if (!lookAtMatrix(eye, look, up, &t.m, &t.inverse))
         throwSceneError(loc, "LookAt: up vector is parallel to the viewing direction");
-    updateTransforms(loc, "LookAt", [&](const Mat4& c) { return c * m; });
+    updateTransforms(loc, "LookAt", [&](const TransformPair& c) { return c * t; });
 }
 
 void SceneBuilder::concatTransform(const double m[16], const SourceLocation& loc) {
     Mat4 matrix = matrixFromPbrt(m);
-    updateTransforms(loc, "ConcatTransform", [&](const Mat4& c) { return c * matrix; });
+    TransformPair t{matrix, glm::inverse(matrix)};
+    updateTransforms(loc, "ConcatTransform", [&](const TransformPair& c) { return c * t; });
 }
 
 void SceneBuilder::transform(const double m[16], const SourceLocation& loc) {
     Mat4 matrix = matrixFromPbrt(m);
-    updateTransforms(loc, "Transform", [&](const Mat4&) { return matrix; });
+    TransformPair t{matrix, glm::inverse(matrix)};
+    updateTransforms(loc, "Transform", [&](const TransformPair&) { return t; });
 }
 
 void SceneBuilder::coordinateSystem(const StringArg& name, const SourceLocation&) {
@@ -272,7 +275,7 @@ void SceneBuilder::reverseOrientation(const SourceLocation&) {
 void SceneBuilder::worldBegin(const SourceLocation& loc) {
     if (inWorld_) diag_.warning(loc, "WorldBegin again: the transform is reset to identity");
     inWorld_ = true;
-    ctm_ = {Mat4(1.0), Mat4(1.0)};
+    ctm_ = {TransformPair{}, TransformPair{}};
     activeMask_ = 3;
     namedCoordinateSystems_["world"] = ctm_;
     scene_.worldBegin = loc;
@@ -328,7 +331,7 @@ void SceneBuilder::objectInstance(const StringArg& name, const SourceLocation& l
         throwSceneError(name.location, "ObjectInstance: unknown object \"" + name.text + "\"");
     InstanceDesc inst;
     inst.objectName = name.text;
-    inst.instanceToWorld = ctm_[0];
+    inst.instanceToWorld = ctm_[0].m;
     inst.location = loc;
     scene_.instances.push_back(std::move(inst));
 }
@@ -362,8 +365,8 @@ void SceneBuilder::shape(const std::string& type, ParamSet params, const SourceL
     s.type = type;
     s.params = std::move(params);
     s.params.addDefaults(attributes_.shapeDefaults);
-    s.objectToWorld = ctm_[0];
-    s.objectToWorldEnd = ctm_[1];
+    s.objectToWorld = ctm_[0].m;
+    s.objectToWorldEnd = ctm_[1].m;
     s.reverseOrientation = attributes_.reverseOrientation;
     s.material = attributes_.material;
     s.areaLight = attributes_.areaLight;
@@ -429,7 +432,7 @@ void SceneBuilder::texture(const std::string& name, const std::string& valueType
     t.className = className;
     t.params = std::move(params);
     t.params.addDefaults(attributes_.textureDefaults);
-    t.objectToWorld = ctm_[0];
+    t.objectToWorld = ctm_[0].m;
     t.location = loc;
     t.baseDirectory = baseDirectory;
     scene_.textures.push_back(std::move(t));
@@ -442,7 +445,7 @@ void SceneBuilder::lightSource(const std::string& type, ParamSet params, const S
     l.type = type;
     l.params = std::move(params);
     l.params.addDefaults(attributes_.lightDefaults);
-    l.lightToWorld = ctm_[0];
+    l.lightToWorld = ctm_[0].m;
     l.location = loc;
     l.baseDirectory = baseDirectory;
     scene_.lights.push_back(std::move(l));
@@ -455,7 +458,7 @@ void SceneBuilder::areaLightSource(const std::string& type, ParamSet params,
     l.type = type;
     l.params = std::move(params);
     l.params.addDefaults(attributes_.lightDefaults);
-    l.lightToWorld = ctm_[0];
+    l.lightToWorld = ctm_[0].m;
     l.location = loc;
     l.baseDirectory = baseDirectory;
     scene_.areaLights.push_back(std::move(l));
@@ -468,7 +471,7 @@ void SceneBuilder::volume(const std::string& type, ParamSet params, const Source
     m.type = type;
     m.params = std::move(params);
     m.params.addDefaults(attributes_.mediumDefaults);
-    m.mediumToWorld = ctm_[0];
+    m.mediumToWorld = ctm_[0].m;
     m.location = loc;
     scene_.media.push_back(std::move(m));
 }
@@ -480,7 +483,7 @@ void SceneBuilder::makeNamedMedium(const StringArg& name, ParamSet params,
     m.type = takeType("MakeNamedMedium", name.text, &params, loc);
     m.params = std::move(params);
     m.params.addDefaults(attributes_.mediumDefaults);
-    m.mediumToWorld = ctm_[0];
+    m.mediumToWorld = ctm_[0].m;
     m.location = loc;
     for (const MediumDesc& other : scene_.media)
         if (!other.name.empty() && other.name == name.text)

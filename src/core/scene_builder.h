@@ -36,7 +36,7 @@ class SceneBuilder : public ParserTarget {
     SceneDescription takeDescription() { return std::move(scene_); }
 
     // The current transforms (for tests and tools).
-    const Mat4& currentTransform(int which = 0) const { return ctm_[which]; }
+    const Mat4& currentTransform(int which = 0) const { return ctm_[which].m; }
 
     void option(Param param, const SourceLocation& loc) override;
     void colorSpace(const std::string& name, const SourceLocation& loc) override;
@@ -110,7 +110,7 @@ class SceneBuilder : public ParserTarget {
     struct Block {
         BlockKind kind;
         SourceLocation location;
-        std::array<Mat4, 2> ctm;
+        std::array<TransformPair, 2> ctm;
         unsigned activeMask;
         AttributeState attributes;  // saved for Attribute and Object blocks
     };
@@ -133,11 +133,11 @@ class SceneBuilder : public ParserTarget {
 
     Diagnostics& diag_;
     SceneDescription scene_;
-    std::array<Mat4, 2> ctm_{Mat4(1.0), Mat4(1.0)};
+    std::array<TransformPair, 2> ctm_{};
     unsigned activeMask_ = 3;  // bit 0: start time, bit 1: end time
     AttributeState attributes_;
     std::vector<Block> blocks_;
-    std::map<std::string, std::array<Mat4, 2>> namedCoordinateSystems_;
+    std::map<std::string, std::array<TransformPair, 2>> namedCoordinateSystems_;
     bool inObject_ = false;  // inside ObjectBegin/End
     std::string currentObject_;
     bool inWorld_ = false;

@@ -42,7 +42,8 @@ Mat4 rotateMatrix(double degrees, const Vec3& axis) {
     return m;
 }
 
-bool lookAtMatrix(const Vec3& eye, const Vec3& look, const Vec3& up, Mat4* out) {
+bool lookAtMatrix(const Vec3& eye, const Vec3& look, const Vec3& up, Mat4* out,
+                  Mat4* cameraToWorldOut) {
     Vec3 view = look - eye;
     double viewLength = glm::length(view);
     double upLength = glm::length(up);
@@ -59,6 +60,7 @@ bool lookAtMatrix(const Vec3& eye, const Vec3& look, const Vec3& up, Mat4* out) 
     cameraToWorld[2] = glm::dvec4(dir, 0);
     cameraToWorld[3] = glm::dvec4(eye, 1);
     *out = glm::inverse(cameraToWorld);
+    if (cameraToWorldOut) *cameraToWorldOut = cameraToWorld;
     return true;
 }
 

@@ -19,7 +19,18 @@ Mat4 scaleMatrix(const Vec3& s);
 Mat4 rotateMatrix(double degrees, const Vec3& axis);
 // World-to-camera. Returns false (and leaves out untouched) when up is parallel to the view
 // direction or eye == look: the caller reports the error with its location.
-bool lookAtMatrix(const Vec3& eye, const Vec3& look, const Vec3& up, Mat4* out);
+bool lookAtMatrix(const Vec3& eye, const Vec3& look, const Vec3& up, Mat4* out,
+                  Mat4* cameraToWorld = nullptr);
+
+// A transform with its inverse. Each directive supplies its own exact inverse (translate by
+// -d, the transposed rotation, LookAt's directly built camera-to-world) and products compose
+// both, as pbrt keeps m and mInv: so the camera transform of a LookAt is exact, not an inverse
+// of an inverse.
+struct TransformPair {
+    Mat4 m{1.0}, inverse{1.0};
+    TransformPair operator*(const TransformPair& o) const { return {m * o.m, o.inverse * inverse}; }
+    TransformPair inverted() const { return {inverse, m}; }
+};
 // The 16 numbers of pbrt's Transform/ConcatTransform, in file order (pbrt stores them
 // transposed: the first four are the first column).
 Mat4 matrixFromPbrt(const double v[16]);

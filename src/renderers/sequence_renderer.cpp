@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "core/hemicube.h"
 #include "core/parallel.h"
 #include "core/plugin.h"
 #include "core/progress.h"
@@ -173,25 +174,16 @@ class SequenceRenderer final : public Renderer {
     }
 
   private:
-    // False (with the reason) for a placement that cannot be oriented.
+    // False (with the reason) for a placement that cannot be oriented. The camera-to-world
+    // matrix is built directly from position, view and up (no look point, no inverse), so the
+    // frame stored in each vismap is exactly the placement given.
     bool frameContext(int64_t i, int64_t count, FrameContext* frame, std::string* why) const {
         const Placement& p = placements_[i];
-        auto finite = [](const glm::dvec3& v) {
-            return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-        };
-        Mat4 worldToCamera;
-        if (!finite(p.position))
-            *why = "its position is not finite";
-        else if (!finite(p.view) || !(glm::length(p.view) > 0))
-            *why = "its view vector is zero or not finite";
-        else if (!finite(p.up) || !(glm::length(p.up) > 0))
-            *why = "its up vector is zero or not finite";
-        else if (!lookAtMatrix(p.position, p.position + p.view, p.up, &worldToCamera))
-            *why = "its up vector is parallel to its view vector";
-        if (!why->empty()) return false;
+        std::optional<HemicubeFrame> f = HemicubeFrame::fromView(p.position, p.view, p.up, why);
+        if (!f) return false;
         frame->index = static_cast<int>(i);
         frame->count = static_cast<int>(count);
-        frame->cameraToWorld = glm::inverse(worldToCamera);
+        frame->cameraToWorld = f->frameToWorld();
         frame->fileSuffix = "." + std::to_string(i);
         return true;
     }
