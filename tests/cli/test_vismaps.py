@@ -228,7 +228,7 @@ WorldEnd
                 f.write(scene)
             r = run([PBRT, "--quiet", "--stats", "st.json", "s.pbrt"], cwd=tmp)
             self.assertEqual(r.returncode, 1)
-            self.assertIn("frame 1 is not rendered: its up vector is parallel to its view",
+            self.assertIn("frame 1 is not rendered: hemicube up vector (0, 0, 1) is parallel to the view",
                           r.stderr)
             self.assertEqual(sorted(f for f in os.listdir(tmp) if f.endswith(".vismap")),
                              ["f.0.vismap", "f.2.vismap"])
