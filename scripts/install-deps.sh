@@ -7,6 +7,9 @@ packages=(
   cmake ninja-build g++ pkg-config python3
   libglm-dev libembree-dev libopenexr-dev libtbb-dev libassimp-dev libpng-dev
   libgtest-dev
+  # GL plugins (src/plugins/gl): glad 2 generates the loader at build time; EGL and OSMesa
+  # headers; Mesa's EGL vendor library, DRI drivers (llvmpipe) and OSMesa, opened at run time.
+  python3-glad libegl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
 )
 
 missing=()

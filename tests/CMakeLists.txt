@@ -45,3 +45,4 @@ set_tests_properties(cli PROPERTIES TIMEOUT 300 ENVIRONMENT
 add_test(NAME cli_vismaps COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_vismaps.py)
 set_tests_properties(cli_vismaps PROPERTIES TIMEOUT 600 ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
+add_subdirectory(gl)

@@ -1,0 +1,9 @@
+# The GL support library (src/plugins/gl): contexts through EGL and OSMesa, exact rendering,
+# back-end choice and failure reports. Needs Mesa (llvmpipe) or a GL driver, no display.
+add_executable(gl_tests gl_context_test.cpp)
+target_link_libraries(gl_tests PRIVATE pbrt_gl GTest::gtest GTest::gtest_main)
+target_compile_options(gl_tests PRIVATE ${PBRT_WARNING_FLAGS})
+target_compile_definitions(gl_tests PRIVATE
+  PBRT_GL_TEST_NOT_A_LIBRARY="${CMAKE_CURRENT_SOURCE_DIR}/gl_context_test.cpp")
+# One process per test case: each back end's tests also pass alone.
+gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
