@@ -199,6 +199,10 @@ int main(int argc, char** argv) {
             job.options.frameBegin = options.frameBegin;
             job.options.frameEnd = options.frameEnd;
             loaded.renderer->render(job);
+            // Films' files in frame order, then any an integrator wrote itself (the fast GL
+            // integrators sidestep the film).
+            std::vector<std::string> others = pbrt::Stats::instance().filesWritten();
+            if (job.filesWritten.empty()) job.filesWritten = others;
             if (!options.quiet) {
                 // A long sequence writes thousands of files: name a few and count the rest.
                 constexpr size_t kListed = 20;

@@ -235,7 +235,7 @@ int diff(const std::vector<std::string>& args) {
     } else {
         pairs.emplace_back(paths[0], paths[1]);
     }
-    int64_t texels = 0, differing = 0, framesOver = 0;
+    int64_t texels = 0, differing = 0, framesOver = 0, offSilhouette = 0;
     double maxVisible = 0, maxCosine = 0, sumVisible = 0, sumCosine = 0;
     for (const auto& [a, b] : pairs) {
         Vismap ma = pbrt::readVismapFile(a), mb = pbrt::readVismapFile(b);
@@ -243,9 +243,29 @@ int diff(const std::vector<std::string>& args) {
             ma.header.height != mb.header.height)
             throw std::runtime_error("'" + a + "' and '" + b +
                                      "' are different kinds of vismap (frame type or resolution)");
-        int64_t d = 0;
+        int64_t d = 0, off = 0;
+        const int W = static_cast<int>(ma.header.width), H = static_cast<int>(ma.header.height);
+        // A texel lies on a silhouette when its 3x3 neighbourhood on the face is not uniform in
+        // one of the maps (texels at a face's edge count as on it: the neighbour is elsewhere).
+        auto onSilhouette = [&](const Vismap& m, size_t f, int i, int j) {
+            uint8_t v = m.at(static_cast<int>(f), i, j);
+            for (int dj = -1; dj <= 1; ++dj)
+                for (int di = -1; di <= 1; ++di) {
+                    int x = i + di, y = j + dj;
+                    if (x < 0 || y < 0 || x >= W || y >= H) return true;
+                    if (m.at(static_cast<int>(f), x, y) != v) return true;
+                }
+            return false;
+        };
         for (size_t f = 0; f < ma.faces.size(); ++f)
-            for (size_t t = 0; t < ma.faces[f].size(); ++t) d += ma.faces[f][t] != mb.faces[f][t];
+            for (int j = 0; j < H; ++j)
+                for (int i = 0; i < W; ++i) {
+                    if (ma.at(static_cast<int>(f), i, j) == mb.at(static_cast<int>(f), i, j))
+                        continue;
+                    ++d;
+                    if (!onSilhouette(ma, f, i, j) && !onSilhouette(mb, f, i, j)) ++off;
+                }
+        offSilhouette += off;
         pbrt::VisibleFractions fa = pbrt::visibleFractions(ma), fb = pbrt::visibleFractions(mb);
         double dv = std::abs(fa.visible - fb.visible),
                dc = std::abs(fa.cosineWeighted - fb.cosineWeighted);
@@ -265,13 +285,14 @@ int diff(const std::vector<std::string>& args) {
                       << "\n";
         }
     }
-    char buf[256];
+    char buf[320];
     std::snprintf(buf, sizeof buf,
-                  "%zu frame(s): %lld of %lld texels differ (%.4f%%); visible fraction differs "
-                  "by at most %.3g (mean %.3g), cosine-weighted by at most %.3g (mean %.3g)",
+                  "%zu frame(s): %lld of %lld texels differ (%.4f%%), %lld of them off any "
+                  "silhouette; visible fraction differs by at most %.3g (mean %.3g), "
+                  "cosine-weighted by at most %.3g (mean %.3g)",
                   pairs.size(), static_cast<long long>(differing), static_cast<long long>(texels),
-                  texels ? 100.0 * differing / texels : 0.0, maxVisible,
-                  pairs.empty() ? 0.0 : sumVisible / pairs.size(), maxCosine,
+                  texels ? 100.0 * differing / texels : 0.0, static_cast<long long>(offSilhouette),
+                  maxVisible, pairs.empty() ? 0.0 : sumVisible / pairs.size(), maxCosine,
                   pairs.empty() ? 0.0 : sumCosine / pairs.size());
     std::cout << buf << "\n";
     if (framesOver > 0) {

@@ -181,6 +181,15 @@ class SurfaceIntegrator : public Plugin {
     virtual void preprocess(const Scene& /*scene*/, const FrameContext& /*frame*/) {}
     // Whether several frames may be evaluated (and preprocessed) at once on different threads.
     virtual bool providesParallelFrames() const { return true; }
+    // Integrators that render many frames at once (the GL ones: one target, one readback) ask
+    // for batches: a renderer running frames in order first calls preprocessBatch with up to
+    // this many upcoming frames, then preprocess and the blocks of each as usual.
+    virtual int preferredBatchSize() const { return 1; }
+    virtual void preprocessBatch(const Scene& /*scene*/,
+                                 const std::vector<FrameContext>& /*frames*/) {}
+    // True if the integrator computes texels itself (a whole face from one sample) and counts
+    // them in Stats; the pipeline then does not count samples as texels.
+    virtual bool countsOwnTexels() const { return false; }
     // Fills out.values for every sample. Thread-safe.
     virtual void evaluate(const Scene& scene, const FrameContext& frame, const SampleBlock& block,
                           const RayBlock& rays, ValueBlock& out) const = 0;

@@ -20,7 +20,8 @@ std::vector<std::string> renderFrame(const RenderJob& job, const FrameContext& f
         job.integrator.evaluate(job.scene, frame, block, rays, values);
         filmFrame->addBlock(block, values);
         Stats& stats = Stats::instance();
-        stats.texelsComputed += static_cast<int64_t>(block.samples.size());
+        if (!job.integrator.countsOwnTexels())
+            stats.texelsComputed += static_cast<int64_t>(block.samples.size());
         if (block.face >= 0) stats.facesRendered += 1;
         if (progress) progress->update(static_cast<int64_t>(block.samples.size()));
     };

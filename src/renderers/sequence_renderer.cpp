@@ -163,9 +163,20 @@ class SequenceRenderer final : public Renderer {
                 progress.update(1);
             });
         } else {
-            for (size_t k = 0; k < frames.size(); ++k) {
-                written[k] = renderFrame(job, frames[k], nullptr, /*parallelBlocks=*/true);
-                progress.update(1);
+            // In order, on this thread (GL integrators keep their context on it), in the
+            // batches the integrator asks for.
+            const size_t batch =
+                static_cast<size_t>(std::max(1, job.integrator.preferredBatchSize()));
+            for (size_t start = 0; start < frames.size(); start += batch) {
+                size_t end = std::min(frames.size(), start + batch);
+                if (batch > 1)
+                    job.integrator.preprocessBatch(
+                        job.scene,
+                        std::vector<FrameContext>(frames.begin() + start, frames.begin() + end));
+                for (size_t k = start; k < end; ++k) {
+                    written[k] = renderFrame(job, frames[k], nullptr, /*parallelBlocks=*/true);
+                    progress.update(1);
+                }
             }
         }
         progress.finish();

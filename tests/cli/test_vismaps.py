@@ -96,7 +96,7 @@ class DefaultScene(unittest.TestCase):
         a = os.path.join(self.full, "default.1810.vismap")
         r = run([VISMAP, "diff", a, a])
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
-        self.assertIn("0 of 5120 texels differ", r.stdout)
+        self.assertIn("0 of 5120 texels differ (0.0000%), 0 of them off any silhouette", r.stdout)
         b = os.path.join(self.full, "default.1000.vismap")
         r = run([VISMAP, "diff", a, b])
         self.assertEqual(r.returncode, 1, r.stdout)

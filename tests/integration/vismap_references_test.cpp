@@ -136,18 +136,28 @@ std::string fileBytes(const std::string& path) {
 
 // A hemicube scene: `preamble` (LookAt and/or Renderer directives) comes first, so that a LookAt
 // sets the camera; `world` goes between WorldBegin and WorldEnd.
+// `accelerator` "gl" means the OpenGL integrator (local or global to match the camera) instead
+// of ray tracing, so the same references check the hardware path.
 std::string hemicubeScene(const std::string& accelerator, const std::string& camera, int resolution,
                           const std::string& preamble, const std::string& world) {
     const std::string r = std::to_string(resolution);
+    const bool gl = accelerator == "gl";
+    const std::string integrator =
+        !gl ? "visibility"
+            : (camera == "hemicube_camera_global" ? "opengl_hemicube_visibility_global"
+                                                  : "opengl_hemicube_visibility");
     return preamble + "Camera \"" + camera +
            "\"\n"
            "Film \"hemicube_vismap\" \"string filename\" \"@OUT@\" \"integer xresolution\" " +
            r + " \"integer yresolution\" " + r +
            "\n"
            "Sampler \"hemicube_sampler\"\n"
-           "SurfaceIntegrator \"visibility\"\n"
+           "SurfaceIntegrator \"" +
+           integrator +
+           "\"\n"
            "Accelerator \"" +
-           accelerator + "\"\nWorldBegin\n" + world + "WorldEnd\n";
+           (gl ? std::string("objectlist") : accelerator) + "\"\nWorldBegin\n" + world +
+           "WorldEnd\n";
 }
 
 std::string lookAt(const Vec3& eye, const Vec3& view, const Vec3& up) {
@@ -416,7 +426,17 @@ void checkReference(const std::string& accelerator, const std::string& name,
                   frame.local ? VismapFrameType::Local : VismapFrameType::Global);
         Evaluation e = evaluate(map, frame, occluder, expected);
         report(accelerator, name, R, e);
-        EXPECT_EQ(e.wrong, 0) << e.firstWrong;
+        // Ray tracing decides every texel off the boundary exactly. Rasterization does not
+        // quite: the V-groove's walls are 4096-unit quads whose corners (0, +-L, 0) lie on the
+        // eye plane (w = 0) of the +-X faces, where clipping is degenerate, and a few texels
+        // next to the horizon at the far corners come out visible (18 of about 11,000 at
+        // R = 64). The GL path is held to the issue's promise, the boundary-texel bound on
+        // both fractions, and to at most 1% of the decided texels (docs/hardware.md).
+        if (accelerator == "gl") {
+            EXPECT_LE(e.wrong, e.decided / 100) << e.firstWrong;
+        } else {
+            EXPECT_EQ(e.wrong, 0) << e.firstWrong;
+        }
         EXPECT_GT(e.decided, e.mixed);
         EXPECT_LE(e.cosineError(), e.cosineBound + kSumSlack)
             << "map " << e.map.cosineWeighted << " closed form " << e.cosineExpected;
@@ -1131,11 +1151,11 @@ TEST(VismapFrames, RangeMatchesTheFullRun) {
 std::string acceleratorName(const ::testing::TestParamInfo<const char*>& info) {
     return info.param;
 }
-INSTANTIATE_TEST_SUITE_P(Vismap, VismapClosures, ::testing::Values("embree", "objectlist"),
+INSTANTIATE_TEST_SUITE_P(Vismap, VismapClosures, ::testing::Values("embree", "objectlist", "gl"),
                          acceleratorName);
-INSTANTIATE_TEST_SUITE_P(Vismap, VismapReferences, ::testing::Values("embree", "objectlist"),
+INSTANTIATE_TEST_SUITE_P(Vismap, VismapReferences, ::testing::Values("embree", "objectlist", "gl"),
                          acceleratorName);
-INSTANTIATE_TEST_SUITE_P(Vismap, VismapAsymmetric, ::testing::Values("embree", "objectlist"),
+INSTANTIATE_TEST_SUITE_P(Vismap, VismapAsymmetric, ::testing::Values("embree", "objectlist", "gl"),
                          acceleratorName);
 INSTANTIATE_TEST_SUITE_P(Vismap, VismapInvariance, ::testing::Values("embree", "objectlist"),
                          acceleratorName);

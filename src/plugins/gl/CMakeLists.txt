@@ -43,11 +43,11 @@ add_custom_command(OUTPUT ${glad_outputs}
 # project's flags.
 set_source_files_properties(${glad_dir}/src/gl.c PROPERTIES LANGUAGE CXX GENERATED ON)
 
-add_library(pbrt_gl STATIC gl_context.cpp gl_util.cpp ${glad_dir}/src/gl.c)
+add_library(pbrt_gl STATIC gl_context.cpp gl_util.cpp gl_hemicube.cpp gl_hemicube_integrator.cpp ${glad_dir}/src/gl.c)
 target_include_directories(pbrt_gl
   PUBLIC ${PROJECT_SOURCE_DIR}/src/plugins ${glad_dir}/include
   PRIVATE ${PBRT_EGL_INCLUDE_DIR} ${PBRT_OSMESA_INCLUDE_DIR})
-target_link_libraries(pbrt_gl PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(pbrt_gl PUBLIC pbrt_core PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_options(pbrt_gl PRIVATE ${PBRT_WARNING_FLAGS})
 # Linked into MODULE plugins built with hidden visibility: keep its symbols inside each one.
 set_target_properties(pbrt_gl PROPERTIES POSITION_INDEPENDENT_CODE ON

@@ -1,1 +1,5 @@
 pbrt_add_plugin(integrator visibility SOURCES visibility.cpp)
+pbrt_add_plugin(integrator opengl_hemicube_visibility SOURCES opengl_hemicube_visibility.cpp LIBRARIES pbrt_gl)
+pbrt_add_plugin(integrator opengl_hemicube_visibility_global SOURCES opengl_hemicube_visibility_global.cpp LIBRARIES pbrt_gl)
+pbrt_add_plugin(integrator opengl_hemicube_visibility_fast SOURCES opengl_hemicube_visibility_fast.cpp LIBRARIES pbrt_gl)
+pbrt_add_plugin(integrator opengl_hemicube_visibility_fast_global SOURCES opengl_hemicube_visibility_fast_global.cpp LIBRARIES pbrt_gl)

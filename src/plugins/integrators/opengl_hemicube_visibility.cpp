@@ -1,0 +1,37 @@
+// Surface integrator "opengl_hemicube_visibility": answers each sample from faces rendered with
+// OpenGL and cached (the per-texel pipeline, writing through the hemicube_vismap film). Frame: the
+// camera frame, the top face and the upper halves of the sides. Shared implementation:
+// src/plugins/gl/gl_hemicube_integrator.h. Parameters: see info() below (the table is the only
+// source).
+#include "gl/gl_hemicube_integrator.h"
+
+namespace pbrt {
+
+class OpenglHemicubeVisibility final : public GlHemicubeIntegrator {
+  public:
+    static const PluginInfo& info() {
+        static const PluginInfo kInfo{
+            PluginCategory::Integrator,
+            "opengl_hemicube_visibility",
+            "Visibility of each hemicube texel from faces rendered with OpenGL and cached (the "
+            "camera frame, the top face and the upper halves of the sides; seed B.3).",
+            GlHemicubeIntegrator::commonParams(/*fast=*/false),
+            {"visibility", "gl"},
+            {{PluginCategory::Camera, "hemicube-local",
+              "use Camera \"hemicube_camera\" (or the _global integrator with "
+              "hemicube_camera_global)"}}};
+        return kInfo;
+    }
+
+    static std::unique_ptr<OpenglHemicubeVisibility> create(const PluginParams& params,
+                                                            const CreateContext& context) {
+        return std::make_unique<OpenglHemicubeVisibility>(
+            readSettings(params, context, /*global=*/false, /*fast=*/false));
+    }
+
+    using GlHemicubeIntegrator::GlHemicubeIntegrator;
+};
+
+}  // namespace pbrt
+
+PBRT_REGISTER_PLUGIN(pbrt::OpenglHemicubeVisibility)
