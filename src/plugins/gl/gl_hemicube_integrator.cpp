@@ -44,6 +44,13 @@ GlHemicubeIntegrator::Settings GlHemicubeIntegrator::readSettings(const PluginPa
     s.nearPlane = params.getFloat("near");
     if (!(s.nearPlane >= 0) || !std::isfinite(s.nearPlane))
         params.fail("near", "'float near' must be finite and >= 0");
+    if (s.nearPlane > 0)
+        context.diagnostics.warning(
+            params.locationOf("near"),
+            "'float near' " + std::to_string(s.nearPlane) +
+                ": occluders nearer than that along a face's axis (up to sqrt(3) times as far at "
+                "the face corners) are not drawn and count as visible; 0 (the default) draws "
+                "everything in front of the eye");
     s.batch = params.getInt("batch");
     if (s.batch < 1 || s.batch > 4096)
         params.fail("batch", "'integer batch' must be between 1 and 4096");
