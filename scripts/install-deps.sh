@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the project needs, only those that are missing.
+#   scripts/install-deps.sh [--bench]   (--bench: also what the benchmark reports need)
 # Run as root on a fresh machine; does nothing (and needs no network) when all are present.
 set -euo pipefail
 
@@ -11,6 +12,11 @@ packages=(
   # headers; Mesa's EGL vendor library, DRI drivers (llvmpipe) and OSMesa, opened at run time.
   python3-glad libegl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
 )
+
+# The benchmarks' plots (bench/report.py) also need Debian's numpy and matplotlib.
+if [ "${1:-}" = "--bench" ]; then
+  packages+=(python3-numpy python3-matplotlib)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
