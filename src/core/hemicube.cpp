@@ -9,6 +9,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "core/memory.h"
+
 namespace pbrt {
 
 namespace {
@@ -367,8 +369,17 @@ double texelCosineWeight(CubeFace face, int i, int j, int resolution) {
                                                 cornerCoordinate(m + 1, resolution));
 }
 
+uint64_t hemicubeWeightsBytes(int resolution) {
+    const uint64_t r = resolution > 0 ? static_cast<uint64_t>(resolution) : 0, n = r + 1;
+    return (7 * r * r + 2 * n * n + r / 2 * n) * sizeof(double);
+}
+
 HemicubeWeights::HemicubeWeights(int resolution) : resolution_(resolution) {
     std::string problem = validateHemicubeResolution(resolution);
+    if (problem.empty())
+        problem =
+            memoryProblem("the hemicube weight table of resolution " + std::to_string(resolution),
+                          hemicubeWeightsBytes(resolution));
     if (!problem.empty()) throw std::invalid_argument(problem);
     const int r = resolution, h = resolution / 2, n = r + 1;
     const size_t texels = static_cast<size_t>(r) * r;
@@ -517,7 +528,14 @@ std::optional<HemicubeFrame> HemicubeFrame::fromView(const Vec3& position, const
     HemicubeFrame frame;
     frame.origin = position;
     frame.z = safeNormalize(view);
-    frame.x = glm::normalize(glm::cross(safeNormalize(up), frame.z));
+    const Vec3 side = glm::cross(safeNormalize(up), frame.z);
+    frame.x = glm::normalize(side);
+    // An up nearly parallel to the view (|side| down to the 1e-12 tolerance) leaves side's
+    // rounding (~1e-16 absolute) in x, tilted off z by up to 1e-16 / |side| after normalizing
+    // (6e-6 at |side| = 2e-11): one more Gram-Schmidt step keeps the frame orthonormal to
+    // ~1e-16. Not needed (and not done, so those frames keep their bits) for |side| >= 1/2.
+    if (glm::length(side) < 0.5)
+        frame.x = glm::normalize(frame.x - glm::dot(frame.x, frame.z) * frame.z);
     frame.y = glm::cross(frame.z, frame.x);
     frame.local = true;
     return frame;

@@ -161,12 +161,18 @@ double texelSolidAngle(int i, int j, int resolution);
 // to 1. 0 for below-horizon texels and for -Z.
 double texelCosineWeight(CubeFace face, int i, int j, int resolution);
 
+// Bytes a HemicubeWeights table of resolution R takes while it is built: the 7 R^2 doubles it
+// keeps and the (R+1)^2-corner grids it is computed from (2 (R+1)^2 + R/2 (R+1) doubles).
+uint64_t hemicubeWeightsBytes(int resolution);
+
 // Per-face weight tables of one resolution, computed once (from the corner antiderivatives on
 // the (R+1)^2 texel-corner grid) and immutable afterwards: safe to read from any number of
 // threads. Arrays are row-major (index j * R + i). Memory: 7 R^2 doubles (R = 512: 14.7 MB).
 class HemicubeWeights {
   public:
-    // Throws std::invalid_argument with validateHemicubeResolution's message.
+    // Throws std::invalid_argument with validateHemicubeResolution's message, or, before
+    // allocating, when hemicubeWeightsBytes(R) exceeds the machine's physical memory (R = 8192
+    // needs 4.75 GiB), with the resolution and the memory needed.
     explicit HemicubeWeights(int resolution);
 
     int resolution() const { return resolution_; }

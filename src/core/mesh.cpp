@@ -145,6 +145,23 @@ Bounds3 Geometry::bounds() const {
     return b;
 }
 
+Bounds3 Geometry::surfaceBounds() const {
+    Bounds3 b;
+    for (const TriangleMesh& m : meshes)
+        for (uint32_t i : m.indices) b.extend(glm::dvec3(m.positions[i]));
+    for (const Quadric& q : quadrics) b.extend(q.worldBounds());
+    return b;
+}
+
+double normalizingScale(const Geometry& geometry) {
+    const Bounds3 b = geometry.surfaceBounds();
+    if (b.empty()) return 1.0;
+    const double extent = std::max({std::abs(b.lower.x), std::abs(b.lower.y), std::abs(b.lower.z),
+                                    std::abs(b.upper.x), std::abs(b.upper.y), std::abs(b.upper.z)});
+    if (!(extent > 0) || !std::isfinite(extent)) return 1.0;
+    return std::ldexp(1.0, -std::ilogb(extent));
+}
+
 std::vector<glm::dvec3> vertexNormals(const TriangleMesh& mesh) {
     std::vector<glm::dvec3> normals(mesh.positions.size(), glm::dvec3(0.0));
     if (mesh.normals.size() == mesh.positions.size()) {

@@ -23,8 +23,10 @@ struct Ray {
     glm::vec3 origin{0.0f};
     glm::vec3 direction{0.0f, 0.0f, 1.0f};
     float tMin = 0.0f;
-    float tMax = 1e30f;  // finite "infinity": Embree and the object list both accept it
+    float tMax = 1e30f;  // finite "infinity": the accelerators treat tMax >= kRayUnbounded as
+                         // no end at all (a scene may be larger than 1e30)
 };
+constexpr float kRayUnbounded = 1e30f;
 
 struct Bounds3 {
     glm::dvec3 lower{1e300}, upper{-1e300};
@@ -85,7 +87,20 @@ struct Geometry {
 
     size_t triangleCount() const;
     size_t vertexCount() const;
+    // Every vertex (referenced by a triangle or not) and every quadric.
     Bounds3 bounds() const;
+    // The surfaces only: the vertices some triangle uses, and every quadric. What scales the
+    // frames' normal offset, the accelerators' normalization and the GL path's origin: a vertex
+    // no triangle uses (the bunny has 96) is no geometry and must not change any map.
+    Bounds3 surfaceBounds() const;
 };
+
+// The power of two 2^-k that brings the largest absolute coordinate of the surfaceBounds
+// into [1, 2) (1 for empty or non-finite bounds). The float ray/triangle tests multiply three
+// coordinates (relative to the ray origin), which underflow below about 2^-42 and overflow
+// above about 2^42: the accelerators trace in coordinates scaled by this factor (exact: a power
+// of two), so that tiny and huge scenes work and a scene scaled by any power of two gives
+// bit-identical answers.
+double normalizingScale(const Geometry& geometry);
 
 }  // namespace pbrt

@@ -53,6 +53,10 @@ bool lookAtMatrix(const Vec3& eye, const Vec3& look, const Vec3& up, Mat4* out,
     double leftLength = glm::length(left);
     if (!(leftLength > 1e-12)) return false;
     left /= leftLength;
+    // As HemicubeFrame::fromView: for an up nearly parallel to the view, the rounding of the
+    // short cross product tilts `left` off `dir` by up to 1e-16 / leftLength; one more
+    // Gram-Schmidt step keeps the camera frame orthonormal.
+    if (leftLength < 0.5) left = glm::normalize(left - glm::dot(left, dir) * dir);
     Vec3 newUp = glm::cross(dir, left);
     Mat4 cameraToWorld(1.0);
     cameraToWorld[0] = glm::dvec4(left, 0);

@@ -1,6 +1,11 @@
 // Accelerator "embree": Intel Embree 3 BVH for triangles, with spheres and disks intersected
 // exactly through user geometry. Robust mode (watertight traversal, no cracks where rays pass
 // through shared edges) is on by default; the accuracy report measures what it costs.
+// Embree sees the scene scaled by normalizingScale (core/mesh.h), a power of two that brings its
+// coordinates to about 1: its float tests multiply three coordinates, which underflow or
+// overflow for scenes smaller than about 2^-40 or larger than 2^40, and scaled so, a scene and
+// its power-of-two multiples give bit-identical answers. Rays are scaled alike; a ray's
+// tMax >= kRayUnbounded has no end.
 // Parameters: see info() below (the table is the only source).
 #include <embree3/rtcore.h>
 
@@ -65,6 +70,7 @@ class EmbreeAccelerator final : public Accelerator {
         scene_ = rtcNewScene(device_);
         rtcSetSceneFlags(scene_, robust_ ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
         rtcSetSceneBuildQuality(scene_, quality_);
+        scale_ = normalizingScale(geometry);
 
         for (size_t m = 0; m < geometry.meshes.size(); ++m) {
             const TriangleMesh& mesh = geometry.meshes[m];
@@ -78,19 +84,19 @@ class EmbreeAccelerator final : public Accelerator {
                 rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                         3 * sizeof(unsigned), mesh.triangleCount()));
             if (!vertices || !indices) throwPendingError("allocating geometry buffers");
-            for (size_t v = 0; v < mesh.positions.size(); ++v) {
-                vertices[3 * v] = mesh.positions[v].x;
-                vertices[3 * v + 1] = mesh.positions[v].y;
-                vertices[3 * v + 2] = mesh.positions[v].z;
-            }
+            for (size_t v = 0; v < mesh.positions.size(); ++v)
+                for (int k = 0; k < 3; ++k)
+                    vertices[3 * v + k] = static_cast<float>(mesh.positions[v][k] * scale_);
             std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
             attach(g, Target{static_cast<int>(m), -1});
         }
         if (exactQuadrics_) {
+            quadricRefs_.resize(geometry.quadrics.size());  // addresses stay fixed from here
             for (size_t q = 0; q < geometry.quadrics.size(); ++q) {
+                quadricRefs_[q] = {&geometry.quadrics[q], scale_};
                 RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
                 rtcSetGeometryUserPrimitiveCount(g, 1);
-                rtcSetGeometryUserData(g, const_cast<Quadric*>(&geometry.quadrics[q]));
+                rtcSetGeometryUserData(g, &quadricRefs_[q]);
                 rtcSetGeometryBoundsFunction(g, &EmbreeAccelerator::quadricBounds, nullptr);
                 rtcSetGeometryIntersectFunction(g, &EmbreeAccelerator::quadricIntersect);
                 rtcSetGeometryOccludedFunction(g, &EmbreeAccelerator::quadricOccluded);
@@ -106,7 +112,7 @@ class EmbreeAccelerator final : public Accelerator {
         RTCRay batch[kChunk];
         for (size_t start = 0; start < count; start += kChunk) {
             size_t n = std::min(kChunk, count - start);
-            for (size_t i = 0; i < n; ++i) toEmbree(rays[start + i], batch[i]);
+            for (size_t i = 0; i < n; ++i) toEmbree(rays[start + i], scale_, batch[i]);
             RTCIntersectContext context;
             rtcInitIntersectContext(&context);
             rtcOccluded1M(scene_, &context, batch, static_cast<unsigned>(n), sizeof(RTCRay));
@@ -117,7 +123,7 @@ class EmbreeAccelerator final : public Accelerator {
 
     bool intersect(const Ray& ray, Hit* hit) const override {
         RTCRayHit rh;
-        toEmbree(ray, rh.ray);
+        toEmbree(ray, scale_, rh.ray);
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         RTCIntersectContext context;
@@ -125,7 +131,7 @@ class EmbreeAccelerator final : public Accelerator {
         rtcIntersect1(scene_, &context, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
         const Target& target = targets_[rh.hit.geomID];
-        hit->t = rh.ray.tfar;
+        hit->t = static_cast<float>(rh.ray.tfar / scale_);
         hit->mesh = target.mesh;
         hit->quadric = target.quadric;
         hit->triangle = target.mesh >= 0 ? static_cast<int>(rh.hit.primID) : -1;
@@ -137,6 +143,11 @@ class EmbreeAccelerator final : public Accelerator {
     struct Target {
         int mesh, quadric;
     };
+    // What a quadric's user geometry sees: the quadric (world space) and the scene's scale.
+    struct QuadricRef {
+        const Quadric* quadric = nullptr;
+        double scale = 1;
+    };
 
     void attach(RTCGeometry g, Target target) {
         rtcCommitGeometry(g);
@@ -147,16 +158,18 @@ class EmbreeAccelerator final : public Accelerator {
         throwPendingError("adding geometry");
     }
 
-    static void toEmbree(const Ray& r, RTCRay& e) {
-        e.org_x = r.origin.x;
-        e.org_y = r.origin.y;
-        e.org_z = r.origin.z;
-        e.tnear = r.tMin;
+    // The ray in the scaled scene: origin and segment times the scale (the direction is unit).
+    static void toEmbree(const Ray& r, double scale, RTCRay& e) {
+        e.org_x = static_cast<float>(r.origin.x * scale);
+        e.org_y = static_cast<float>(r.origin.y * scale);
+        e.org_z = static_cast<float>(r.origin.z * scale);
+        e.tnear = static_cast<float>(r.tMin * scale);
         e.dir_x = r.direction.x;
         e.dir_y = r.direction.y;
         e.dir_z = r.direction.z;
         e.time = 0;
-        e.tfar = r.tMax;
+        e.tfar = r.tMax >= kRayUnbounded ? std::numeric_limits<float>::infinity()
+                                         : static_cast<float>(r.tMax * scale);
         e.mask = 0xFFFFFFFFu;
         e.id = 0;
         e.flags = 0;
@@ -177,8 +190,10 @@ class EmbreeAccelerator final : public Accelerator {
     }
 
     static void quadricBounds(const RTCBoundsFunctionArguments* args) {
-        const auto* q = static_cast<const Quadric*>(args->geometryUserPtr);
-        Bounds3 b = q->worldBounds();
+        const auto* ref = static_cast<const QuadricRef*>(args->geometryUserPtr);
+        Bounds3 b = ref->quadric->worldBounds();
+        b.lower *= ref->scale;
+        b.upper *= ref->scale;
         // Pad by a relative ulp or two so float rounding never culls a true hit.
         glm::dvec3 pad = (glm::abs(b.lower) + glm::abs(b.upper)) * 1e-6 + 1e-12;
         args->bounds_o->lower_x = static_cast<float>(b.lower.x - pad.x);
@@ -189,14 +204,18 @@ class EmbreeAccelerator final : public Accelerator {
         args->bounds_o->upper_z = static_cast<float>(b.upper.z + pad.z);
     }
 
-    static bool quadricHit(const Quadric& q, RTCRayN* ray, unsigned N, unsigned i, double* t) {
+    // In world space (the quadric's), back from the scaled scene: exact, a power of two.
+    static bool quadricHit(const QuadricRef& q, RTCRayN* ray, unsigned N, unsigned i, double* t) {
         glm::dvec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
         glm::dvec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
-        return q.intersect(o, d, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t);
+        const double tNear = RTCRayN_tnear(ray, N, i), tFar = RTCRayN_tfar(ray, N, i);
+        if (!q.quadric->intersect(o / q.scale, d, tNear / q.scale, tFar / q.scale, t)) return false;
+        *t *= q.scale;
+        return true;
     }
 
     static void quadricIntersect(const RTCIntersectFunctionNArguments* args) {
-        const auto* q = static_cast<const Quadric*>(args->geometryUserPtr);
+        const auto* q = static_cast<const QuadricRef*>(args->geometryUserPtr);
         RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
         RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
         for (unsigned i = 0; i < args->N; ++i) {
@@ -216,7 +235,7 @@ class EmbreeAccelerator final : public Accelerator {
     }
 
     static void quadricOccluded(const RTCOccludedFunctionNArguments* args) {
-        const auto* q = static_cast<const Quadric*>(args->geometryUserPtr);
+        const auto* q = static_cast<const QuadricRef*>(args->geometryUserPtr);
         for (unsigned i = 0; i < args->N; ++i) {
             if (args->valid[i] == 0) continue;
             double t;
@@ -232,6 +251,8 @@ class EmbreeAccelerator final : public Accelerator {
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     std::vector<Target> targets_;
+    std::vector<QuadricRef> quadricRefs_;
+    double scale_ = 1;  // normalizingScale of the geometry
     std::mutex errorMutex_;
     std::string error_;
 };

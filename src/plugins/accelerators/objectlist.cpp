@@ -1,7 +1,12 @@
 // Accelerator "objectlist": the scene as a flat list, every query tests every primitive. No
 // acceleration, nothing to build: the seed's choice beside the OpenGL integrators, and an
-// independent second implementation to check Embree against on small scenes.
+// independent second implementation to check Embree against on small scenes. Triangles are
+// tested in the scene scaled by normalizingScale (core/mesh.h), as Embree does, so that tiny
+// and huge scenes work and power-of-two multiples of a scene give bit-identical answers; a
+// ray's tMax >= kRayUnbounded has no end.
 // Parameters: see info() below (the table is the only source).
+#include <limits>
+
 #include "core/plugin.h"
 #include "core/ray_triangle.h"
 
@@ -28,7 +33,10 @@ class ObjectListAccelerator final : public Accelerator {
 
     explicit ObjectListAccelerator(bool exactQuadrics) : exactQuadrics_(exactQuadrics) {}
 
-    void build(const Geometry& geometry) override { geometry_ = &geometry; }
+    void build(const Geometry& geometry) override {
+        geometry_ = &geometry;
+        scale_ = normalizingScale(geometry);
+    }
 
     void occluded(const Ray* rays, size_t count, uint8_t* blocked) const override {
         for (size_t i = 0; i < count; ++i) {
@@ -41,30 +49,39 @@ class ObjectListAccelerator final : public Accelerator {
 
   private:
     bool closest(const Ray& ray, Hit* hit, bool anyHit) const {
-        WatertightRay wr(ray);
+        const float unbounded = std::numeric_limits<float>::infinity();
+        Ray scaled = ray;  // in the scaled scene (exact: a power of two)
+        scaled.origin = glm::vec3(glm::dvec3(ray.origin) * scale_);
+        scaled.tMin = static_cast<float>(ray.tMin * scale_);
+        scaled.tMax = ray.tMax >= kRayUnbounded ? unbounded : static_cast<float>(ray.tMax * scale_);
+        WatertightRay wr(scaled);
+        auto at = [this](const glm::vec3& p) { return glm::vec3(glm::dvec3(p) * scale_); };
         bool found = false;
         for (size_t m = 0; m < geometry_->meshes.size(); ++m) {
             const TriangleMesh& mesh = geometry_->meshes[m];
             if (exactQuadrics_ && mesh.analytic >= 0) continue;
             for (size_t t = 0; t < mesh.triangleCount(); ++t) {
                 float tHit;
-                if (!intersectTriangle(wr, mesh.positions[mesh.indices[3 * t]],
-                                       mesh.positions[mesh.indices[3 * t + 1]],
-                                       mesh.positions[mesh.indices[3 * t + 2]], &tHit))
+                if (!intersectTriangle(wr, at(mesh.positions[mesh.indices[3 * t]]),
+                                       at(mesh.positions[mesh.indices[3 * t + 1]]),
+                                       at(mesh.positions[mesh.indices[3 * t + 2]]), &tHit))
                     continue;
                 found = true;
                 wr.tMax = tHit;
-                *hit = Hit{tHit, static_cast<int>(m), -1, static_cast<int>(t)};
+                *hit = Hit{static_cast<float>(tHit / scale_), static_cast<int>(m), -1,
+                           static_cast<int>(t)};
                 if (anyHit) return true;
             }
         }
         if (exactQuadrics_) {
+            // In world space.
             glm::dvec3 o(ray.origin), d(ray.direction);
+            double tMax = found ? hit->t : (ray.tMax >= kRayUnbounded ? unbounded : ray.tMax);
             for (size_t q = 0; q < geometry_->quadrics.size(); ++q) {
                 double tHit;
-                if (!geometry_->quadrics[q].intersect(o, d, wr.tMin, wr.tMax, &tHit)) continue;
+                if (!geometry_->quadrics[q].intersect(o, d, ray.tMin, tMax, &tHit)) continue;
                 found = true;
-                wr.tMax = static_cast<float>(tHit);
+                tMax = tHit;
                 *hit = Hit{static_cast<float>(tHit), geometry_->quadrics[q].mesh,
                            static_cast<int>(q), -1};
                 if (anyHit) return true;
@@ -75,6 +92,7 @@ class ObjectListAccelerator final : public Accelerator {
 
     bool exactQuadrics_;
     const Geometry* geometry_ = nullptr;
+    double scale_ = 1;  // normalizingScale of the geometry
 };
 
 }  // namespace pbrt

@@ -4,6 +4,7 @@
 // Parameters: see info() below (the table is the only source).
 #include "core/hemicube.h"
 #include "core/image_io.h"
+#include "core/memory.h"
 #include "core/plugin.h"
 #include "core/stats.h"
 #include "core/vismap_accumulator.h"
@@ -39,8 +40,16 @@ class HemicubeVismapFilm final : public Film {
         std::string filename = params.getString("filename");
         if (filename.empty()) params.fail("filename", "'string filename' must not be empty");
         bool global = context.partnerProvides(PluginCategory::Camera, "hemicube-global");
-        return std::make_unique<HemicubeVismapFilm>(
-            nx, filename, global ? VismapFrameType::Global : VismapFrameType::Local);
+        const VismapFrameType type = global ? VismapFrameType::Global : VismapFrameType::Local;
+        // Refused before anything is allocated when one frame would not fit in memory: each
+        // texel of each face takes 8 bytes to accumulate (VismapAccumulator) and 1 in the map.
+        const uint64_t faces = vismapFaceCount(type);
+        problem = memoryProblem("a frame of " + std::to_string(faces) + " faces of " +
+                                    std::to_string(nx) + " x " + std::to_string(nx) +
+                                    " texels (9 bytes a texel)",
+                                faces * static_cast<uint64_t>(nx) * nx * 9);
+        if (!problem.empty()) params.fail("xresolution", "hemicube_vismap: " + problem);
+        return std::make_unique<HemicubeVismapFilm>(nx, filename, type);
     }
 
     HemicubeVismapFilm(int resolution, std::string filename, VismapFrameType type)

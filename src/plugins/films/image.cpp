@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/image_io.h"
+#include "core/memory.h"
 #include "core/plugin.h"
 
 namespace pbrt {
@@ -59,6 +60,14 @@ class ImageFilm final : public Film {
         g.y1 = std::max(g.y0 + 1, static_cast<int>(std::ceil(yres * crop[3])));
         g.x1 = std::min(g.x1, xres);
         g.y1 = std::min(g.y1, yres);
+        // Per pixel of the crop window: 32 bytes to accumulate (a double RGB sum and a count)
+        // and 12 for the image written: refused before allocating if it would not fit in memory
+        // (65536 x 65536 needs 176 GiB).
+        std::string problem = memoryProblem(
+            "an image of " + std::to_string(g.x1 - g.x0) + " x " + std::to_string(g.y1 - g.y0) +
+                " pixels (44 bytes a pixel)",
+            static_cast<uint64_t>(g.x1 - g.x0) * static_cast<uint64_t>(g.y1 - g.y0) * 44);
+        if (!problem.empty()) params.fail("xresolution", "image: " + problem);
         return std::make_unique<ImageFilm>(g, filename);
     }
 

@@ -3,6 +3,7 @@
 // mean of its samples is >= 1/2.
 // Parameters: see info() below (the table is the only source).
 #include "core/image_io.h"
+#include "core/memory.h"
 #include "core/plugin.h"
 #include "core/vismap_accumulator.h"
 
@@ -36,6 +37,13 @@ class VismapFilm final : public Film {
         }
         std::string filename = params.getString("filename");
         if (filename.empty()) params.fail("filename", "'string filename' must not be empty");
+        // 8 bytes a pixel to accumulate, 1 in the map: refused before allocating if a frame
+        // would not fit in memory.
+        std::string problem =
+            memoryProblem("a frame of " + std::to_string(w) + " x " + std::to_string(h) +
+                              " pixels (9 bytes a pixel)",
+                          static_cast<uint64_t>(w) * static_cast<uint64_t>(h) * 9);
+        if (!problem.empty()) params.fail("xresolution", "vismap: " + problem);
         return std::make_unique<VismapFilm>(w, h, filename);
     }
 

@@ -31,7 +31,7 @@ GlHemicubeRenderer::GlHemicubeRenderer(const GlContext& context, const Geometry&
     std::string problem = validateHemicubeResolution(options_.resolution);
     if (!problem.empty()) throw GlError("GL hemicube: " + problem);
 
-    Bounds3 bounds = geometry.bounds();
+    Bounds3 bounds = geometry.surfaceBounds();  // unused vertices do not move the origin
     if (!bounds.empty()) centre_ = 0.5 * (bounds.lower + bounds.upper);
     std::vector<float> positions;
     std::vector<uint32_t> indices;
