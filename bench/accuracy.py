@@ -16,8 +16,8 @@ Scenes: analytic occluders with closed forms (src/core/references.h), at several
 tilts, some straddling the horizon; and real meshes from ../shared/scenes (the bunny; the
 killeroo at Loop levels 0 to 3), against an Embree hemicube at 512 per face side.
 Each point: |error| of the cosine-weighted and the unweighted visible fraction (mean over the
-vertices of the point), and the time per vertex: (run time - time of the same run with no
-frames) / frames, so loading and building are not counted.
+vertices of the point), and the time per vertex: (run time - time of the same run with one
+frame) / (frames - 1), so loading, the BVH build and GL start-up are not counted.
 """
 import argparse
 import csv
@@ -147,10 +147,12 @@ def measure(header, world, frames_text, tmp, count):
     scene = os.path.join(directory, "scene.pbrt")
     with open(scene, "w") as f:
         f.write(header + frames_text + "WorldBegin\n" + world + "WorldEnd\n")
-    # Best of two runs of each, to keep the machine's noise out of small timings.
-    empty = min(run_pbrt(scene, directory, "0:0")["seconds"] for _ in range(2))
+    # Best of two runs of each, to keep the machine's noise out of small timings. The baseline
+    # renders one frame, so that it too builds the BVH (or starts GL and uploads the scene):
+    # what remains is the cost of the other frames.
+    one = min(run_pbrt(scene, directory, "0:1")["seconds"] for _ in range(2))
     full = min(run_pbrt(scene, directory)["seconds"] for _ in range(2))
-    per_frame = max(0.0, full - empty) / count
+    per_frame = max(0.0, full - one) / (count - 1)
     return per_frame, fractions(directory)
 
 
@@ -185,7 +187,7 @@ def main():
                           (name, method, actual, t, ecos, esol), flush=True)
         for name, world, tris in real_meshes():
             # Vertex frames of the mesh itself; the reference is Embree at 512 per face side.
-            vertices = 8 if args.quick else 32
+            vertices = 8 if args.quick else 48
             ref_header, _ = method_header("embree-hemicube", 512)
             reference = mesh_fractions(ref_header, world, tmp, vertices)
             for method, sizes in methods:
@@ -254,10 +256,10 @@ def mesh_measure(header, world, tmp, frames):
     scene = os.path.join(directory, "scene.pbrt")
     with open(scene, "w") as f:
         f.write(mesh_scene(header, world, frames))
-    empty = min(run_pbrt(scene, directory, "0:0")["seconds"] for _ in range(2))
-    full = run_pbrt(scene, directory)["seconds"]
-    stats_frames = max(1, len([n for n in os.listdir(directory) if n.endswith(".vismap")]))
-    return max(0.0, full - empty) / stats_frames, fractions(directory)
+    one = min(run_pbrt(scene, directory, "0:1")["seconds"] for _ in range(2))
+    full = min(run_pbrt(scene, directory)["seconds"] for _ in range(2))
+    stats_frames = len([n for n in os.listdir(directory) if n.endswith(".vismap")])
+    return max(0.0, full - one) / max(1, stats_frames - 1), fractions(directory)
 
 
 if __name__ == "__main__":

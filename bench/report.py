@@ -125,6 +125,17 @@ def main():
     write_doc(curves, meshes, analytic)
 
 
+def time_for(times, errors, target):
+    """Time at which the error first falls to target, interpolated log-log; NaN if never."""
+    for k in range(1, len(errors)):
+        if errors[k] <= target < errors[k - 1] and times[k] > 0 and times[k - 1] > 0:
+            f = (math.log(target) - math.log(errors[k - 1])) / (math.log(errors[k]) - math.log(errors[k - 1]))
+            return math.exp(math.log(times[k - 1]) + f * (math.log(times[k]) - math.log(times[k - 1])))
+    if errors and errors[0] <= target:
+        return times[0]
+    return float("nan")
+
+
 def fmt(x):
     return "%.2e" % x if x == x else "—"
 
@@ -133,8 +144,8 @@ def write_doc(curves, meshes, analytic):
     template = open(os.path.join(ROOT, "bench", "accuracy.md.in")).read()
     lines = ["| method | size | time per vertex (s) | cosine-weighted error | unweighted error |",
              "|---|---|---|---|---|"]
-    rates = ["| method | error against size: slope (log-log) | cosine error per 10x time |",
-             "|---|---|---|"]
+    rates = ["| method | error against size: slope (log-log) | time for 1e-3 | time for 1e-4 |",
+             "|---|---|---|---|"]
     for method in ORDER:
         if method not in curves:
             continue
@@ -143,9 +154,9 @@ def write_doc(curves, meshes, analytic):
             unit = "R = %d" % s if "hemicube" in method else "%d rays" % s
             lines.append("| %s | %s | %s | %s | %s |" % (LABELS[method], unit, fmt(ti), fmt(ei), fmt(ui)))
         k = slope(sizes, e)
-        kt = slope([max(x, 1e-9) for x in t], e)
-        rates.append("| %s | %.2f (per %s) | %s |" % (LABELS[method], k,
-                     "R" if "hemicube" in method else "ray count", "x%.2f" % (10 ** kt) if kt == kt else "—"))
+        rates.append("| %s | %.2f (per %s) | %s | %s |" % (
+            LABELS[method], k, "R" if "hemicube" in method else "ray count",
+            fmt(time_for(t, e, 1e-3)), fmt(time_for(t, e, 1e-4))))
     mesh_lines = ["| mesh | triangles | method | R | time per vertex (s) | cosine error vs R=512 |",
                   "|---|---|---|---|---|---|"]
     for r in sorted(meshes, key=lambda r: (r["triangles"], ORDER.index(r["method"]), r["size"])):
