@@ -6,13 +6,22 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
 
 #include "core/hemicube.h"
+#include "core/references.h"
+#include "core/vismap.h"
+#include "core/vismap_stats.h"
 
 namespace pbrt::testing {
+
+using reference::UnoccludedFraction;
 
 enum class Cover { Visible, Blocked, Mixed };
 
@@ -116,6 +125,71 @@ inline std::array<Vec3, 4> texelCorners(const HemicubeFrame& frame, CubeFace fac
                              cubeFaceDirection(face, s1, t1), cubeFaceDirection(face, s0, t1)};
     for (Vec3& v : c) v = glm::normalize(frame.toWorld(v));
     return c;
+}
+
+// The texels of a map classified against an occluder, the boundary-texel bounds of both
+// fractions and the closed form they are held to.
+struct Evaluation {
+    VisibleFractions map;
+    double cosineExpected = 0, solidExpected = 0;
+    double cosineBound = 0, solidBound = 0;  // the boundary-texel bounds
+    int64_t mixed = 0, decided = 0, wrong = 0;
+    std::string firstWrong;
+    double cosineError() const { return std::abs(map.cosineWeighted - cosineExpected); }
+    double solidError() const { return std::abs(map.visible - solidExpected); }
+    std::string line(const std::string& name) const {
+        char b[300];
+        std::snprintf(b, sizeof b,
+                      "%-34s cos err %.2e <= %.2e  solid err %.2e <= %.2e  wrong %lld of %lld",
+                      name.c_str(), cosineError(), cosineBound, solidError(), solidBound,
+                      static_cast<long long>(wrong), static_cast<long long>(decided));
+        return b;
+    }
+};
+
+// Compares a map with an occluder and its closed form. Local frames: the five faces' above-horizon
+// texels, weights cosine (normalized by pi) and solid angle / (2 pi). Global frames (the occluder
+// entirely above the plane normal to the frame's view): all six faces, solid angle / (4 pi), and
+// solid angle / pi as a bound on each texel's clamped cosine weight; the closed form's unweighted
+// fraction u of the upper hemisphere becomes (1 + u) / 2 of the sphere.
+inline Evaluation evaluate(const Vismap& map, const HemicubeFrame& frame, const Occluder& occluder,
+                           const UnoccludedFraction& expected) {
+    const int R = static_cast<int>(map.header.width);
+    const bool local = map.header.frameType == VismapFrameType::Local;
+    std::shared_ptr<const HemicubeWeights> weights = sharedHemicubeWeights(R);
+    Evaluation e;
+    e.map = visibleFractions(map);
+    e.cosineExpected = expected.cosineWeighted;
+    e.solidExpected = local ? expected.unweighted : (1 + expected.unweighted) / 2;
+    for (int f = 0; f < (local ? kLocalFaceCount : kCubeFaceCount); ++f) {
+        const CubeFace face = *cubeFaceFromIndex(f);
+        const TexelRange range = local ? localTexelRange(face, R) : fullTexelRange(R);
+        for (int j = range.j0; j < range.j1; ++j)
+            for (int i = range.i0; i < range.i1; ++i) {
+                Cover cover = occluder.classify(texelCorners(frame, face, i, j, R));
+                if (cover == Cover::Mixed) {
+                    ++e.mixed;
+                    if (local) {
+                        e.cosineBound += weights->cosineWeight(face, i, j);
+                        e.solidBound +=
+                            weights->localSolidAngle(face, i, j) / (2 * 3.14159265358979323846);
+                    } else {
+                        e.cosineBound += weights->solidAngle(face, i, j) / 3.14159265358979323846;
+                        e.solidBound +=
+                            weights->solidAngle(face, i, j) / (4 * 3.14159265358979323846);
+                    }
+                    continue;
+                }
+                ++e.decided;
+                const int want = cover == Cover::Visible ? 1 : 0;
+                if (map.at(f, i, j) != want && e.wrong++ == 0)
+                    e.firstWrong = std::string(cubeFaceName(face)) + " texel (" +
+                                   std::to_string(i) + ", " + std::to_string(j) + ") is " +
+                                   std::to_string(map.at(f, i, j)) + ", expected " +
+                                   std::to_string(want);
+            }
+    }
+    return e;
 }
 
 }  // namespace pbrt::testing

@@ -336,56 +336,12 @@ using testing::Cover;
 using testing::Occluder;
 using testing::texelCorners;
 
-struct Evaluation {
-    VisibleFractions map;
-    double cosineExpected = 0, solidExpected = 0;
-    double cosineBound = 0, solidBound = 0;
-    int64_t mixed = 0, decided = 0, wrong = 0;
-    std::string firstWrong;
-    double cosineError() const { return std::abs(map.cosineWeighted - cosineExpected); }
-    double solidError() const { return std::abs(map.visible - solidExpected); }
-    std::string line(const std::string& name) const {
-        char b[300];
-        std::snprintf(b, sizeof b,
-                      "%-34s cos err %.2e <= %.2e  solid err %.2e <= %.2e  wrong %lld of %lld",
-                      name.c_str(), cosineError(), cosineBound, solidError(), solidBound,
-                      static_cast<long long>(wrong), static_cast<long long>(decided));
-        return b;
-    }
-};
+using testing::Evaluation;
 
-// Local frames only (the occluders of these cases lie in the upper hemisphere).
+// A local map against an occluder, in the frame its header records.
 Evaluation evaluate(const Vismap& map, const Occluder& occluder,
                     const UnoccludedFraction& expected) {
-    const int R = static_cast<int>(map.header.width);
-    const HemicubeFrame frame = frameOf(map);
-    std::shared_ptr<const HemicubeWeights> weights = sharedHemicubeWeights(R);
-    Evaluation e;
-    e.map = visibleFractions(map);
-    e.cosineExpected = expected.cosineWeighted;
-    e.solidExpected = expected.unweighted;
-    for (int f = 0; f < kLocalFaceCount; ++f) {
-        const CubeFace face = *cubeFaceFromIndex(f);
-        const TexelRange range = localTexelRange(face, R);
-        for (int j = range.j0; j < range.j1; ++j)
-            for (int i = range.i0; i < range.i1; ++i) {
-                Cover cover = occluder.classify(texelCorners(frame, face, i, j, R));
-                if (cover == Cover::Mixed) {
-                    ++e.mixed;
-                    e.cosineBound += weights->cosineWeight(face, i, j);
-                    e.solidBound += weights->localSolidAngle(face, i, j) / (2 * kPi);
-                    continue;
-                }
-                ++e.decided;
-                const int want = cover == Cover::Visible ? 1 : 0;
-                if (map.at(f, i, j) != want && e.wrong++ == 0)
-                    e.firstWrong = std::string(cubeFaceName(face)) + " texel (" +
-                                   std::to_string(i) + ", " + std::to_string(j) + ") is " +
-                                   std::to_string(map.at(f, i, j)) + ", expected " +
-                                   std::to_string(want);
-            }
-    }
-    return e;
+    return testing::evaluate(map, frameOf(map), occluder, expected);
 }
 
 // The assertions of a closed-form case: both fractions within the boundary-texel bound; every

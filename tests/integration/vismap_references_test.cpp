@@ -201,58 +201,8 @@ using testing::Cover;
 using testing::Occluder;
 using testing::texelCorners;
 
-struct Evaluation {
-    VisibleFractions map;
-    double cosineExpected = 0, solidExpected = 0;
-    double cosineBound = 0, solidBound = 0;  // the boundary-texel bounds
-    int64_t mixed = 0, decided = 0, wrong = 0;
-    std::string firstWrong;
-    double cosineError() const { return std::abs(map.cosineWeighted - cosineExpected); }
-    double solidError() const { return std::abs(map.visible - solidExpected); }
-};
-
-// Compares a map with an occluder and its closed form. Local frames: the five faces' above-horizon
-// texels, weights cosine (normalized by pi) and solid angle / (2 pi). Global frames (the occluder
-// entirely above the plane normal to the frame's view): all six faces, solid angle / (4 pi), and
-// solid angle / pi as a bound on each texel's clamped cosine weight; the closed form's unweighted
-// fraction u of the upper hemisphere becomes (1 + u) / 2 of the sphere.
-Evaluation evaluate(const Vismap& map, const HemicubeFrame& frame, const Occluder& occluder,
-                    const UnoccludedFraction& expected) {
-    const int R = static_cast<int>(map.header.width);
-    const bool local = map.header.frameType == VismapFrameType::Local;
-    std::shared_ptr<const HemicubeWeights> weights = sharedHemicubeWeights(R);
-    Evaluation e;
-    e.map = visibleFractions(map);
-    e.cosineExpected = expected.cosineWeighted;
-    e.solidExpected = local ? expected.unweighted : (1 + expected.unweighted) / 2;
-    for (int f = 0; f < (local ? kLocalFaceCount : kCubeFaceCount); ++f) {
-        const CubeFace face = *cubeFaceFromIndex(f);
-        const TexelRange range = local ? localTexelRange(face, R) : fullTexelRange(R);
-        for (int j = range.j0; j < range.j1; ++j)
-            for (int i = range.i0; i < range.i1; ++i) {
-                Cover cover = occluder.classify(texelCorners(frame, face, i, j, R));
-                if (cover == Cover::Mixed) {
-                    ++e.mixed;
-                    if (local) {
-                        e.cosineBound += weights->cosineWeight(face, i, j);
-                        e.solidBound += weights->localSolidAngle(face, i, j) / (2 * kPi);
-                    } else {
-                        e.cosineBound += weights->solidAngle(face, i, j) / kPi;
-                        e.solidBound += weights->solidAngle(face, i, j) / (4 * kPi);
-                    }
-                    continue;
-                }
-                ++e.decided;
-                const int want = cover == Cover::Visible ? 1 : 0;
-                if (map.at(f, i, j) != want && e.wrong++ == 0)
-                    e.firstWrong = std::string(cubeFaceName(face)) + " texel (" +
-                                   std::to_string(i) + ", " + std::to_string(j) + ") is " +
-                                   std::to_string(map.at(f, i, j)) + ", expected " +
-                                   std::to_string(want);
-            }
-    }
-    return e;
-}
+using testing::evaluate;
+using testing::Evaluation;
 
 // Every texel a local map computes (above the horizon), or every texel of a global map, equals
 // `value`; below-horizon texels of a local map are 0.
