@@ -90,37 +90,31 @@ def main():
     fig.savefig(os.path.join(IMAGES, "accuracy-error-vs-time.png"), dpi=110)
     plt.close(fig)
 
-    # 2. time against triangles at 32 per face side, real meshes.
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for method in ORDER:
-        pts = sorted((r["triangles"], r["seconds_per_vertex"]) for r in meshes
-                     if r["method"] == method and r["size"] == 32)
-        if pts:
-            ax.loglog([p[0] for p in pts], [max(p[1], 1e-6) for p in pts], "o-", label=LABELS[method])
-    ax.set_xlabel("triangles in the scene")
-    ax.set_ylabel("time per vertex (s), 32 x 32 per face")
-    ax.set_title("Cost against triangle count (bunny, killeroo at Loop levels 0-3)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(IMAGES, "accuracy-time-vs-triangles.png"), dpi=110)
-    plt.close(fig)
+    # 2. time against triangles at 32 per face side; 3. time against resolution on the bunny.
+    def mesh_plot(x_key, keep, xlabel, ylabel, title, name):
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for method in ORDER:
+            pts = sorted((r[x_key], r["seconds_per_vertex"]) for r in meshes
+                         if r["method"] == method and keep(r))
+            if pts:
+                ax.loglog([p[0] for p in pts], [max(p[1], 1e-6) for p in pts], "o-",
+                          label=LABELS[method])
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(IMAGES, name), dpi=110)
+        plt.close(fig)
 
-    # 3. time against resolution on the bunny (hemicube methods).
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for method in ORDER:
-        pts = sorted((r["size"], r["seconds_per_vertex"]) for r in meshes
-                     if r["method"] == method and r["scene"] == "bunny")
-        if pts:
-            ax.loglog([p[0] for p in pts], [max(p[1], 1e-6) for p in pts], "o-", label=LABELS[method])
-    ax.set_xlabel("texels per face side R")
-    ax.set_ylabel("time per vertex (s), bunny")
-    ax.set_title("Cost against resolution (the bunny, 69k triangles)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(IMAGES, "accuracy-time-vs-resolution.png"), dpi=110)
-    plt.close(fig)
+    mesh_plot("triangles", lambda r: r["size"] == 32, "triangles in the scene",
+              "time per vertex (s), 32 x 32 per face",
+              "Cost against triangle count (bunny, killeroo at Loop levels 0-3)",
+              "accuracy-time-vs-triangles.png")
+    mesh_plot("size", lambda r: r["scene"] == "bunny", "texels per face side R",
+              "time per vertex (s), bunny", "Cost against resolution (the bunny, 69k triangles)",
+              "accuracy-time-vs-resolution.png")
 
     write_doc(curves, meshes, analytic)
 

@@ -380,17 +380,22 @@ void SceneBuilder::shape(const std::string& type, ParamSet params, const SourceL
         scene_.shapes.push_back(std::move(s));
 }
 
-void SceneBuilder::material(const std::string& type, ParamSet params, const SourceLocation& loc,
-                            const std::string& baseDirectory) {
-    requireWorldBlock("Material", loc);
-    MaterialDesc m;
-    m.type = type;
+int SceneBuilder::addMaterial(MaterialDesc m, ParamSet params, const SourceLocation& loc,
+                              const std::string& baseDirectory) {
     m.params = std::move(params);
     m.params.addDefaults(attributes_.materialDefaults);
     m.location = loc;
     m.baseDirectory = baseDirectory;
     scene_.materials.push_back(std::move(m));
-    attributes_.material = static_cast<int>(scene_.materials.size()) - 1;
+    return static_cast<int>(scene_.materials.size()) - 1;
+}
+
+void SceneBuilder::material(const std::string& type, ParamSet params, const SourceLocation& loc,
+                            const std::string& baseDirectory) {
+    requireWorldBlock("Material", loc);
+    MaterialDesc m;
+    m.type = type;
+    attributes_.material = addMaterial(std::move(m), std::move(params), loc, baseDirectory);
 }
 
 void SceneBuilder::makeNamedMaterial(const StringArg& name, ParamSet params,
@@ -399,15 +404,11 @@ void SceneBuilder::makeNamedMaterial(const StringArg& name, ParamSet params,
     MaterialDesc m;
     m.type = takeType("MakeNamedMaterial", name.text, &params, loc);
     m.name = name.text;
-    m.params = std::move(params);
-    m.params.addDefaults(attributes_.materialDefaults);
-    m.location = loc;
-    m.baseDirectory = baseDirectory;
     if (scene_.namedMaterials.count(name.text))
         diag_.warning(name.location,
                       "MakeNamedMaterial: material \"" + name.text + "\" redefined; later wins");
-    scene_.materials.push_back(std::move(m));
-    scene_.namedMaterials[name.text] = static_cast<int>(scene_.materials.size()) - 1;
+    scene_.namedMaterials[name.text] =
+        addMaterial(std::move(m), std::move(params), loc, baseDirectory);
 }
 
 void SceneBuilder::namedMaterial(const StringArg& name, const SourceLocation& loc) {

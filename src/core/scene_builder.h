@@ -99,6 +99,9 @@ class SceneBuilder : public ParserTarget {
     void endOfInput(const SourceLocation& loc) override;
 
   private:
+    // Completes m (parameters with Attribute defaults, location) and stores it; its index.
+    int addMaterial(MaterialDesc m, ParamSet params, const SourceLocation& loc,
+                    const std::string& baseDirectory);
     struct AttributeState {
         int material = -1;
         int areaLight = -1;

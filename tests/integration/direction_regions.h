@@ -14,6 +14,8 @@
 
 #include <glm/geometric.hpp>
 
+#include <gtest/gtest.h>
+
 #include "core/hemicube.h"
 #include "core/references.h"
 #include "core/vismap.h"
@@ -190,6 +192,25 @@ inline Evaluation evaluate(const Vismap& map, const HemicubeFrame& frame, const 
             }
     }
     return e;
+}
+
+// Rounding of the weight sums (each texel's weight is exact to ~1e-16).
+constexpr double kBoundSlack = 1e-9;
+
+// The assertions of a closed-form case: both fractions within the boundary-texel bound; every
+// decided texel right (ray tracing), or at most 1% of them wrong (rasterization: see
+// vismap_references_test.cpp on clipping at the eye plane).
+inline void expectWithinBound(const std::string& backend, const Evaluation& e) {
+    if (backend == "gl") {
+        EXPECT_LE(e.wrong, e.decided / 100) << e.firstWrong;
+    } else {
+        EXPECT_EQ(e.wrong, 0) << e.firstWrong;
+    }
+    EXPECT_GT(e.decided, e.mixed);
+    EXPECT_LE(e.cosineError(), e.cosineBound + kBoundSlack)
+        << "map " << e.map.cosineWeighted << " closed form " << e.cosineExpected;
+    EXPECT_LE(e.solidError(), e.solidBound + kBoundSlack)
+        << "map " << e.map.visible << " closed form " << e.solidExpected;
 }
 
 }  // namespace pbrt::testing

@@ -344,21 +344,7 @@ Evaluation evaluate(const Vismap& map, const Occluder& occluder,
     return testing::evaluate(map, frameOf(map), occluder, expected);
 }
 
-// The assertions of a closed-form case: both fractions within the boundary-texel bound; every
-// decided texel right (ray tracing), or at most 1% of them wrong (rasterization: see
-// vismap_references_test.cpp on clipping at the eye plane).
-void expectWithinBound(const std::string& backend, const Evaluation& e) {
-    if (backend == "gl") {
-        EXPECT_LE(e.wrong, e.decided / 100) << e.firstWrong;
-    } else {
-        EXPECT_EQ(e.wrong, 0) << e.firstWrong;
-    }
-    EXPECT_GT(e.decided, e.mixed);
-    EXPECT_LE(e.cosineError(), e.cosineBound + kSumSlack)
-        << "map " << e.map.cosineWeighted << " closed form " << e.cosineExpected;
-    EXPECT_LE(e.solidError(), e.solidBound + kSumSlack)
-        << "map " << e.map.visible << " closed form " << e.solidExpected;
-}
+using testing::expectWithinBound;
 
 // ---------------------------------------------------------------------------------------------
 // An independent reference for triangle soups, texel by texel.

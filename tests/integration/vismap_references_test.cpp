@@ -203,6 +203,7 @@ using testing::texelCorners;
 
 using testing::evaluate;
 using testing::Evaluation;
+using testing::expectWithinBound;
 
 // Every texel a local map computes (above the horizon), or every texel of a global map, equals
 // `value`; below-horizon texels of a local map are 0.
@@ -283,22 +284,12 @@ void checkReference(const std::string& accelerator, const std::string& name,
                   frame.local ? VismapFrameType::Local : VismapFrameType::Global);
         Evaluation e = evaluate(map, frame, occluder, expected);
         report(accelerator, name, R, e);
-        // Ray tracing decides every texel off the boundary exactly. Rasterization does not
-        // quite: the V-groove's walls are 4096-unit quads whose corners (0, +-L, 0) lie on the
-        // eye plane (w = 0) of the +-X faces, where clipping is degenerate, and a few texels
-        // next to the horizon at the far corners come out visible (18 of about 11,000 at
-        // R = 64). The GL path is held to the promise, the boundary-texel bound on
-        // both fractions, and to at most 1% of the decided texels (docs/hardware.md).
-        if (accelerator == "gl") {
-            EXPECT_LE(e.wrong, e.decided / 100) << e.firstWrong;
-        } else {
-            EXPECT_EQ(e.wrong, 0) << e.firstWrong;
-        }
-        EXPECT_GT(e.decided, e.mixed);
-        EXPECT_LE(e.cosineError(), e.cosineBound + kSumSlack)
-            << "map " << e.map.cosineWeighted << " closed form " << e.cosineExpected;
-        EXPECT_LE(e.solidError(), e.solidBound + kSumSlack)
-            << "map " << e.map.visible << " closed form " << e.solidExpected;
+        // Ray tracing decides every texel off the boundary exactly; rasterization misplaces a
+        // handful next to the horizon where the V-groove's 4096-unit walls have corners on the
+        // +-X faces' eye plane (w = 0, degenerate clipping): 18 of about 11,000 at R = 64. GL
+        // is held to the boundary-texel bound and at most 1% of decided texels
+        // (expectWithinBound; docs/hardware.md).
+        expectWithinBound(accelerator, e);
         if (previousCosine > 0) {
             EXPECT_LT(e.cosineBound, 0.75 * previousCosine);
             EXPECT_LT(e.solidBound, 0.75 * previousSolid);
