@@ -51,6 +51,11 @@ get_property(pbrt_plugin_targets GLOBAL PROPERTY PBRT_ALL_PLUGIN_TARGETS)
 add_custom_target(pbrt_all_plugins DEPENDS ${pbrt_plugin_targets})
 add_dependencies(pbrt pbrt_all_plugins)
 
+option(PBRT_BUILD_BENCHMARKS "Build pbrt-bench (bench/perf)" ON)
+if(PBRT_BUILD_BENCHMARKS)
+  add_subdirectory(bench/perf)
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -11,6 +11,8 @@ packages=(
   # GL plugins (src/plugins/gl): glad 2 generates the loader at build time; EGL and OSMesa
   # headers; Mesa's EGL vendor library, DRI drivers (llvmpipe) and OSMesa, opened at run time.
   python3-glad libegl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
+  # Meshlets for the GL plugins' per-face culling.
+  libmeshoptimizer-dev
 )
 
 # The benchmarks' plots (bench/report.py) also need Debian's numpy and matplotlib.

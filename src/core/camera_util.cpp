@@ -55,26 +55,61 @@ Ray cameraToWorldRay(const Mat4& cameraToWorld, const glm::dvec3& origin,
 }
 }  // namespace pbrt
 
+#include <map>
+
 #include "core/hemicube.h"
 
 namespace pbrt {
+namespace {
+// Local directions at the texel centres of one face, computed by the same expression as for
+// any sample (so the rays are bit-identical), once per thread, face and resolution.
+const std::vector<Vec3>& texelCentreDirections(CubeFace face, int resolution) {
+    thread_local std::map<std::pair<int, int>, std::vector<Vec3>> cache;
+    std::vector<Vec3>& table = cache[{cubeFaceIndex(face), resolution}];
+    if (table.empty()) {
+        table.resize(static_cast<size_t>(resolution) * resolution);
+        for (int j = 0; j < resolution; ++j)
+            for (int i = 0; i < resolution; ++i) {
+                const float x = static_cast<float>(i + 0.5), y = static_cast<float>(j + 0.5);
+                table[static_cast<size_t>(j) * resolution + i] = cubeFaceDirection(
+                    face, x / static_cast<double>(resolution), y / static_cast<double>(resolution));
+            }
+    }
+    return table;
+}
+
+// The texel whose centre the sample is at, or -1.
+int64_t texelAtCentre(const CameraSample& s, int resolution) {
+    const int i = static_cast<int>(s.imageX), j = static_cast<int>(s.imageY);
+    if (i < 0 || j < 0 || i >= resolution || j >= resolution) return -1;
+    if (s.imageX != static_cast<float>(i + 0.5) || s.imageY != static_cast<float>(j + 0.5))
+        return -1;
+    return static_cast<int64_t>(j) * resolution + i;
+}
+}  // namespace
+
 void hemicubeRays(const Mat4& cameraToWorld, bool global, const SampleBlock& block, RayBlock& out) {
     const size_t n = block.samples.size();
     out.rays.resize(n);
     out.weights.assign(n, 1.0f);
     std::optional<CubeFace> face = cubeFaceFromIndex(block.face);
-    const double resolution = block.faceResolution;
-    if (!face || !(resolution > 0)) {
+    const int resolution = block.faceResolution;
+    if (!face || resolution <= 0) {
         out.weights.assign(n, 0.0f);  // not a face block: no rays
         return;
     }
-    const glm::dvec3 origin = transformPoint(cameraToWorld, glm::dvec3(0.0));
+    const std::vector<Vec3>& centres = texelCentreDirections(*face, resolution);
+    const glm::vec3 origin(transformPoint(cameraToWorld, glm::dvec3(0.0)));
     for (size_t k = 0; k < n; ++k) {
         const CameraSample& s = block.samples[k];
-        glm::dvec3 d = cubeFaceDirection(*face, s.imageX / resolution, s.imageY / resolution);
-        if (!global) d = transformVector(cameraToWorld, d);
+        const int64_t texel = texelAtCentre(s, resolution);
+        glm::dvec3 d = texel >= 0 ? centres[texel]
+                                  : cubeFaceDirection(*face, s.imageX / double(resolution),
+                                                      s.imageY / double(resolution));
+        // transformVector, inline: the same arithmetic.
+        if (!global) d = glm::dvec3(cameraToWorld * glm::dvec4(d, 0.0));
         Ray& ray = out.rays[k];
-        ray.origin = glm::vec3(origin);
+        ray.origin = origin;
         ray.direction = glm::vec3(glm::normalize(d));
         ray.tMin = 0.0f;
     }

@@ -1,5 +1,8 @@
 #include "core/image_io.h"
 
+#include "core/stats.h"
+
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -35,19 +38,82 @@ void commitTemporary(const std::string& temporary, const std::string& path) {
     }
 }
 
-void writeFileAtomically(const std::string& path, const std::string& bytes) {
-    std::string temporary = temporaryPathFor(path);
-    {
-        std::ofstream out(temporary, std::ios::binary);
-        if (!out) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        out.flush();
-        if (!out) {
-            int err = errno;
-            out.close();
-            std::remove(temporary.c_str());
-            throw std::runtime_error("cannot write '" + path + "': " + std::strerror(err));
+namespace {
+// Writes all of bytes to fd; false (errno set) on failure.
+bool writeAll(int fd, const std::string& bytes) {
+    size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            if (n == 0) errno = EIO;
+            return false;
         }
+        done += static_cast<size_t>(n);
+    }
+    return true;
+}
+
+std::string parentDirectory(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    if (slash == std::string::npos) return ".";
+    return slash == 0 ? "/" : path.substr(0, slash);
+}
+}  // namespace
+
+void writeFileAtomically(const std::string& path, const std::string& bytes) {
+    StageTimer timer(Stats::FileIO);
+    auto fail = [&](int err) {
+        throw std::runtime_error("cannot write '" + path + "': " + std::strerror(err));
+    };
+    // An unnamed file in the target's directory, linked in under its final name once complete:
+    // one directory operation, and a killed run leaves nothing behind. Where the file system
+    // has no O_TMPFILE, or the name exists already, a named temporary renamed into place.
+    const int unnamed =
+        ::open(parentDirectory(path).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
+    if (unnamed >= 0) {
+        if (!writeAll(unnamed, bytes)) {
+            const int err = errno;
+            ::close(unnamed);
+            fail(err);
+        }
+        const std::string self = "/proc/self/fd/" + std::to_string(unnamed);
+        if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, path.c_str(), AT_SYMLINK_FOLLOW) == 0) {
+            if (::close(unnamed) != 0) fail(errno);
+            return;
+        }
+        const int err = errno;
+        if (err != EEXIST) {
+            ::close(unnamed);
+            fail(err);
+        }
+        // Replacing a file: link under a temporary name, then rename over the old one.
+        const std::string temporary = temporaryPathFor(path);
+        const bool linked =
+            ::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, temporary.c_str(), AT_SYMLINK_FOLLOW) == 0;
+        const int linkErr = errno;
+        if (::close(unnamed) != 0 || !linked) {
+            const int e = linked ? errno : linkErr;
+            if (linked) std::remove(temporary.c_str());
+            fail(e);
+        }
+        commitTemporary(temporary, path);
+        return;
+    }
+    const std::string temporary = temporaryPathFor(path);
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd < 0) fail(errno);
+    if (!writeAll(fd, bytes)) {
+        const int err = errno;
+        ::close(fd);
+        std::remove(temporary.c_str());
+        fail(err);
+    }
+    // close reports a delayed write error (a full disk on a network file system, say).
+    if (::close(fd) != 0) {
+        const int err = errno;
+        std::remove(temporary.c_str());
+        fail(err);
     }
     commitTemporary(temporary, path);
 }

@@ -26,7 +26,10 @@ void writePNG(const std::string& path, const RGBImage& image);
 // writePNG for paths ending in .png (any case), writeEXR otherwise.
 void writeImage(const std::string& path, const RGBImage& image);
 
-// Writes bytes atomically (temporary file + rename). Throws std::runtime_error naming the file.
+// Writes bytes atomically: an unnamed file (O_TMPFILE) linked in under the final name once
+// complete, or a temporary beside the target renamed over it (a name that exists already, a file
+// system without O_TMPFILE). No file is ever partial under its final name. Throws
+// std::runtime_error naming the file and the reason (errno).
 void writeFileAtomically(const std::string& path, const std::string& bytes);
 // A temporary path beside `path`, unique to this process and call.
 std::string temporaryPathFor(const std::string& path);

@@ -1,5 +1,7 @@
 #include "core/stats.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -46,6 +48,49 @@ void Stats::setValue(const std::string& key, const std::string& jsonValue) {
     extra_.emplace_back(key, jsonValue);
 }
 
+const char* Stats::stageName(Stage stage) {
+    switch (stage) {
+        case Placement:
+            return "placement";
+        case RayGeneration:
+            return "ray_generation";
+        case Visibility:
+            return "visibility";
+        case Film:
+            return "film";
+        case FileIO:
+            return "file_io";
+        default:
+            return "unknown";
+    }
+}
+
+namespace {
+thread_local std::array<double, Stats::kStageCount> tThreadStageSeconds{};
+}  // namespace
+
+void Stats::addStageTime(Stage stage, double seconds) {
+    if (stage < 0 || stage >= kStageCount) return;
+    stageNanoseconds_[stage] += static_cast<int64_t>(seconds * 1e9);
+    tThreadStageSeconds[stage] += seconds;
+}
+
+double Stats::threadStageSeconds(Stage stage) {
+    if (stage < 0 || stage >= kStageCount) return 0;
+    return tThreadStageSeconds[stage];
+}
+
+double Stats::stageSeconds(Stage stage) const {
+    if (stage < 0 || stage >= kStageCount) return 0;
+    return static_cast<double>(stageNanoseconds_[stage].load()) * 1e-9;
+}
+
+int64_t peakResidentBytes() {
+    struct rusage usage {};
+    if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+    return static_cast<int64_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
 std::vector<std::string> Stats::pluginsLoaded() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return plugins_;
@@ -70,10 +115,20 @@ std::string Stats::toJson(double seconds) const {
     out += "  \"rays_traced\": " + std::to_string(raysTraced.load()) + ",\n";
     out += "  \"texels_computed\": " + std::to_string(texelsComputed.load()) + ",\n";
     out += "  \"faces_rendered\": " + std::to_string(facesRendered.load()) + ",\n";
+    out += "  \"rays_blocked\": " + std::to_string(raysBlocked.load()) + ",\n";
     out += "  \"accelerator_built\": " + std::string(acceleratorBuilt ? "true" : "false") + ",\n";
     out += "  \"frames\": " + std::to_string(frames.load()) + ",\n";
     out += "  \"files_read\": " + jsonList(filesRead_) + ",\n";
     out += "  \"files_written\": " + jsonList(filesWritten_) + ",\n";
+    out += "  \"stage_seconds\": {";
+    for (int k = 0; k < kStageCount; ++k) {
+        char value[64];
+        std::snprintf(value, sizeof value, "%.6f", stageSeconds(static_cast<Stage>(k)));
+        out +=
+            std::string(k ? ", " : "") + jsonQuote(stageName(static_cast<Stage>(k))) + ": " + value;
+    }
+    out += "},\n";
+    out += "  \"peak_rss_bytes\": " + std::to_string(peakResidentBytes()) + ",\n";
     for (const auto& kv : extra_) out += "  " + jsonQuote(kv.first) + ": " + kv.second + ",\n";
     out += "  \"seconds\": " + std::string(secondsText) + "\n}\n";
     return out;
@@ -86,6 +141,8 @@ void Stats::reset() {
     facesRendered = 0;
     frames = 0;
     acceleratorBuilt = false;
+    raysBlocked = 0;
+    for (auto& ns : stageNanoseconds_) ns = 0;
     plugins_.clear();
     filesRead_.clear();
     filesWritten_.clear();

@@ -2,7 +2,9 @@
 // what the scene calls for was simulated. One process-wide instance, shared by plugins.
 #pragma once
 
+#include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <string>
@@ -19,6 +21,19 @@ class Stats {
     std::atomic<int64_t> facesRendered{0};   // hemicube faces computed (by any back end)
     std::atomic<int64_t> frames{0};
     std::atomic<bool> acceleratorBuilt{false};
+    std::atomic<int64_t> raysBlocked{0};  // of raysTraced, those an occluder stopped
+
+    // Where a frame's time goes, summed over threads (thread-seconds): what the benchmarks
+    // call visibility work (ray generation and visibility) against the sequence's own overhead
+    // (placing the frames; the film accumulating, building and encoding its output; the file
+    // system opening, writing and renaming the files).
+    enum Stage { Placement, RayGeneration, Visibility, Film, FileIO, kStageCount };
+    static const char* stageName(Stage stage);
+    void addStageTime(Stage stage, double seconds);
+    double stageSeconds(Stage stage) const;
+    // What this thread has added to a stage so far (to take nested file I/O out of a film's
+    // time).
+    static double threadStageSeconds(Stage stage);
 
     void addPluginLoaded(const std::string& name);
     void addFileRead(const std::string& path);
@@ -37,7 +52,29 @@ class Stats {
     mutable std::mutex mutex_;
     std::vector<std::string> plugins_, filesRead_, filesWritten_;
     std::vector<std::pair<std::string, std::string>> extra_;
+    std::array<std::atomic<int64_t>, kStageCount> stageNanoseconds_{};
 };
+
+// Adds the time from construction to destruction to a stage.
+class StageTimer {
+  public:
+    explicit StageTimer(Stats::Stage stage)
+        : stage_(stage), start_(std::chrono::steady_clock::now()) {}
+    ~StageTimer() {
+        Stats::instance().addStageTime(
+            stage_,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    }
+    StageTimer(const StageTimer&) = delete;
+    StageTimer& operator=(const StageTimer&) = delete;
+
+  private:
+    Stats::Stage stage_;
+    std::chrono::steady_clock::time_point start_;
+};
+
+// The process's peak resident set so far, in bytes (getrusage); 0 when unknown.
+int64_t peakResidentBytes();
 
 // JSON string literal with escapes.
 std::string jsonQuote(const std::string& s);

@@ -177,6 +177,19 @@ void checkHeader(const VismapHeader& h, const std::string& name, bool inFile) {
     if (!finite(h.up)) fail(kOffUp, "the frame up vector is not finite");
 }
 
+// Zeroes the texels of an R x R face outside `keep`, a row span at a time.
+void clearOutside(uint8_t* face, int R, const TexelRange& keep) {
+    for (int j = 0; j < R; ++j) {
+        uint8_t* row = face + size_t(j) * R;
+        if (j < keep.j0 || j >= keep.j1 || keep.empty()) {
+            std::memset(row, 0, size_t(R));
+            continue;
+        }
+        std::memset(row, 0, size_t(keep.i0));
+        std::memset(row + keep.i1, 0, size_t(R - keep.i1));
+    }
+}
+
 std::string encodeImpl(const Vismap& map, const std::string& name) {
     const VismapHeader& h = map.header;
     checkHeader(h, name, false);
@@ -193,6 +206,10 @@ std::string encodeImpl(const Vismap& map, const std::string& name) {
                               std::string("face ") + faceName + " holds " +
                                   std::to_string(face.size()) + " texels, not " +
                                   std::to_string(h.width) + " x " + std::to_string(h.height));
+        // The common case, all texels 0 or 1, in one pass without a branch per texel.
+        uint8_t any = 0;
+        for (size_t k = 0; k < texels; ++k) any |= face[k];
+        if (any <= 1) continue;
         for (size_t k = 0; k < texels; ++k)
             if (face[k] > 1)
                 throw VismapError(name, VismapError::kNoOffset,
@@ -225,10 +242,8 @@ std::string encodeImpl(const Vismap& map, const std::string& name) {
         if (h.frameType == VismapFrameType::Local) {
             const TexelRange above = localTexelRange(static_cast<CubeFace>(f), int(h.width));
             if (above.count() != int64_t(texels)) {
-                masked = map.faces[f];
-                for (int j = 0; j < int(h.height); ++j)
-                    for (int i = 0; i < int(h.width); ++i)
-                        if (!above.contains(i, j)) masked[size_t(j) * h.width + i] = 0;
+                masked.assign(map.faces[f].begin(), map.faces[f].end());
+                clearOutside(masked.data(), int(h.width), above);
                 texelData = masked.data();
             }
         }
@@ -291,11 +306,7 @@ void vismapClearBelowHorizon(Vismap& map) {
     if (map.header.frameType != VismapFrameType::Local) return;
     const int R = static_cast<int>(map.header.width);  // <= 16384: within the limits
     for (size_t f = 0; f < map.faces.size() && f < size_t(kLocalFaceCount); ++f) {
-        const TexelRange above = localTexelRange(static_cast<CubeFace>(f), R);
-        std::vector<uint8_t>& face = map.faces[f];
-        for (int j = 0; j < R; ++j)
-            for (int i = 0; i < R; ++i)
-                if (!above.contains(i, j)) face[size_t(j) * R + i] = 0;
+        clearOutside(map.faces[f].data(), R, localTexelRange(static_cast<CubeFace>(f), R));
     }
 }
 

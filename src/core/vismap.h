@@ -135,7 +135,7 @@ VismapFileInfo inspectVismap(const std::string& bytes, const std::string& nameFo
 // Decodes a whole file. Throws VismapError naming `nameForMessages` with the byte offset.
 Vismap decodeVismap(const std::string& bytes, const std::string& nameForMessages);
 
-// Writes atomically (temporary beside the target + rename): a reader never sees a partial file.
+// Writes atomically (writeFileAtomically, image_io.h): a reader never sees a partial file.
 // Throws VismapError naming the file.
 void writeVismapFile(const std::string& path, const Vismap& map);
 // Reads and decodes; throws VismapError naming the file.

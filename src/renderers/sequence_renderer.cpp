@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -18,6 +19,8 @@
 #include "core/progress.h"
 #include "core/render_job.h"
 #include "core/scene.h"
+#include "core/stats.h"
+#include "core/vertex_frames.h"
 
 namespace pbrt {
 
@@ -53,27 +56,22 @@ class SequenceRenderer final : public Renderer {
         return kInfo;
     }
 
-    struct Placement {
-        glm::dvec3 position, view, up;
-        bool skip = false;  // a mesh vertex with no normal
-    };
-
     static std::unique_ptr<SequenceRenderer> create(const PluginParams& params,
                                                     const CreateContext& context) {
         auto r = std::make_unique<SequenceRenderer>();
         r->location_ = params.directiveLocation();
         r->meshShape_ = params.getInt("meshshape");
-        r->normalOffset_ = params.getFloat("normaloffset");
-        r->orientation_ = params.getString("orientation");
-        if (r->orientation_ != "auto" && r->orientation_ != "file" && r->orientation_ != "flip")
+        r->frameOptions_.normalOffset = params.getFloat("normaloffset");
+        const std::string orientation = params.getString("orientation");
+        if (!parseNormalOrientation(orientation, &r->frameOptions_.orientation))
             params.fail("orientation",
                         "'string orientation' must be \"auto\", \"file\" or "
                         "\"flip\", not \"" +
-                            r->orientation_ + "\"");
+                            orientation + "\"");
         // The hemisphere cameras look around their +y (up) axis, the hemicube cameras around
         // +z (view): a mesh frame points whichever the camera uses at the normal.
-        r->normalIsUp_ = context.partnerProvides(PluginCategory::Camera, "axis-up");
-        if (!(r->normalOffset_ >= 0) || !std::isfinite(r->normalOffset_))
+        r->frameOptions_.normalIsUp = context.partnerProvides(PluginCategory::Camera, "axis-up");
+        if (!(r->frameOptions_.normalOffset >= 0) || !std::isfinite(r->frameOptions_.normalOffset))
             params.fail("normaloffset", "'float normaloffset' must be finite and >= 0");
         std::vector<glm::dvec3> positions = params.getPoint3s("positions");
         std::vector<glm::dvec3> views = params.getVector3s("views");
@@ -118,7 +116,10 @@ class SequenceRenderer final : public Renderer {
     }
 
     void render(RenderJob& job) override {
-        if (meshShape_ >= 0) placementsFromMesh(job.scene.geometry());
+        std::optional<StageTimer> placementTimer(std::in_place, Stats::Placement);
+        if (meshShape_ >= 0)
+            placements_ =
+                vertexPlacements(job.scene.geometry(), meshShape_, frameOptions_, location_);
         const int64_t count = static_cast<int64_t>(placements_.size());
         int64_t begin = 0, end = count;
         if (frameBegin_ >= 0) begin = frameBegin_, end = frameEnd_;
@@ -130,7 +131,7 @@ class SequenceRenderer final : public Renderer {
         int64_t skipped = 0;
         std::string skippedList;
         for (int64_t i = begin; i < end; ++i) {
-            const Placement& p = placements_[i];
+            const VertexPlacement& p = placements_[i];
             if (p.skip) {
                 // A mesh vertex without a normal: nothing to orient a hemicube by; not an error.
                 if (++skipped <= 10)
@@ -154,6 +155,7 @@ class SequenceRenderer final : public Renderer {
                                                    "their normals cancel) and get no frame: " +
                                                    skippedList + (skipped > 10 ? ", ..." : ""));
 
+        placementTimer.reset();
         ProgressReporter progress(
             end - begin, "Frames",
             job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
@@ -191,7 +193,7 @@ class SequenceRenderer final : public Renderer {
     // matrix is built directly from position, view and up (no look point, no inverse), so the
     // frame stored in each vismap is exactly the placement given.
     bool frameContext(int64_t i, int64_t count, FrameContext* frame, std::string* why) const {
-        const Placement& p = placements_[i];
+        const VertexPlacement& p = placements_[i];
         std::optional<HemicubeFrame> f = HemicubeFrame::fromView(p.position, p.view, p.up, why);
         if (!f) return false;
         frame->index = static_cast<int>(i);
@@ -201,111 +203,10 @@ class SequenceRenderer final : public Renderer {
         return true;
     }
 
-    // Whether the winding's normals point into the mesh: its signed volume (about the
-    // centroid) is negative and clearly so. For open surfaces (a terrain, a sheet) the volume
-    // says nothing; below 5% of what a sphere of the same area gives, the winding is kept.
-    // Nor does it for a concave open surface (a V-groove, a bowl, an inside corner), whose
-    // normals point into its hollow and whose volume about the centroid is clearly negative:
-    // the volume is trusted only when the mesh is nearly closed, i.e. the vector sum of its
-    // triangles' areas (zero for a closed mesh, the vector area of its holes otherwise) is
-    // below 5% of their total (the pbrt-v2 bunny, with small holes underneath: 1.7%; a
-    // V-groove of opening angle b: sin(b/2); a hemispherical bowl: 50%).
-    static bool windingPointsInwards(const TriangleMesh& mesh) {
-        glm::dvec3 centre(0.0);
-        Bounds3 bounds;
-        for (const glm::vec3& p : mesh.positions) {
-            centre += glm::dvec3(p);
-            bounds.extend(glm::dvec3(p));
-        }
-        centre /= std::max<size_t>(1, mesh.positions.size());
-        double volume6 = 0, area2 = 0;
-        glm::dvec3 vectorArea2(0.0);
-        for (size_t t = 0; t < mesh.triangleCount(); ++t) {
-            glm::dvec3 a = glm::dvec3(mesh.positions[mesh.indices[3 * t]]) - centre;
-            glm::dvec3 b = glm::dvec3(mesh.positions[mesh.indices[3 * t + 1]]) - centre;
-            glm::dvec3 c = glm::dvec3(mesh.positions[mesh.indices[3 * t + 2]]) - centre;
-            volume6 += glm::dot(a, glm::cross(b, c));
-            area2 += glm::length(glm::cross(b - a, c - a));
-            vectorArea2 += glm::cross(b - a, c - a);
-        }
-        double diagonal = glm::length(bounds.upper - bounds.lower);
-        const bool nearlyClosed = glm::length(vectorArea2) < 0.05 * area2;
-        // A sphere gives volume6 / (area2 * diagonal) = 1 / (2 sqrt 3) ~ 0.29.
-        return nearlyClosed && volume6 < 0 && -volume6 > 0.05 * 0.29 * area2 * diagonal;
-    }
-
-    // The frame position p + offset, such that the float the rays start from (the cameras
-    // round it to float) lies off the vertex on the offset's side in every coordinate the
-    // offset moves. Where a component of the offset is below half a float spacing of the
-    // vertex's coordinate (a normal nearly parallel to an adjacent face: at a corner of a thin
-    // slab the offset along the side faces is ~1e-3 of the offset), the rounded position falls
-    // back onto the vertex's coordinate and the eye lies exactly in the plane of that face,
-    // where whether a ray starting on it is blocked is left to the accelerator (Embree, the
-    // object list and GL then disagree). That component is moved to the next float beyond the
-    // vertex instead. Scaling by a power of two scales the result exactly.
-    static glm::dvec3 offFloatVertex(const glm::dvec3& p, const glm::dvec3& offset) {
-        glm::dvec3 q = p + offset;
-        for (int k = 0; k < 3; ++k) {
-            if (offset[k] == 0) continue;
-            const float vertex = static_cast<float>(p[k]);  // p is a float vertex
-            const float rounded = static_cast<float>(q[k]);
-            if (offset[k] > 0 ? rounded <= vertex : rounded >= vertex)
-                q[k] = std::nextafter(vertex, offset[k] > 0 ? std::numeric_limits<float>::max()
-                                                            : -std::numeric_limits<float>::max());
-        }
-        return q;
-    }
-
-    void placementsFromMesh(const Geometry& geometry) {
-        const TriangleMesh* mesh = nullptr;
-        for (const TriangleMesh& m : geometry.meshes)
-            if (m.origin.shapeIndex == meshShape_) {
-                mesh = &m;
-                break;
-            }
-        if (!mesh)
-            throwSceneError(location_, "sequence_renderer: shape " + std::to_string(meshShape_) +
-                                           " produced no triangle mesh (an unsupported shape "
-                                           "type?)");
-        // Frame i is source vertex i: for a subdivision surface the limit position of control
-        // vertex i (the first sourceVertexCount vertices), for a mesh simply vertex i.
-        if (mesh->analytic >= 0 || mesh->sourceVertexCount == 0)
-            throwSceneError(mesh->origin.location,
-                            "sequence_renderer: shape " + std::to_string(meshShape_) + " ('" +
-                                mesh->origin.type + "') has no source vertices to render from");
-        // The surfaces' bounds: a vertex no triangle uses must not move every frame.
-        Bounds3 bounds = geometry.surfaceBounds();
-        double extent = std::max({std::abs(bounds.lower.x), std::abs(bounds.lower.y),
-                                  std::abs(bounds.lower.z), std::abs(bounds.upper.x),
-                                  std::abs(bounds.upper.y), std::abs(bounds.upper.z)});
-        double offset = normalOffset_ * extent;
-        std::vector<glm::dvec3> normals = vertexNormals(*mesh);
-        bool flip = orientation_ == "flip" || (orientation_ == "auto" && mesh->normals.empty() &&
-                                               windingPointsInwards(*mesh));
-        placements_.clear();
-        for (size_t v = 0; v < mesh->sourceVertexCount; ++v) {
-            glm::dvec3 n = flip ? -normals[v] : normals[v];
-            glm::dvec3 p(mesh->positions[v]);
-            if (glm::length(n) == 0) {
-                placements_.push_back({p, n, n, /*skip=*/true});
-                continue;
-            }
-            glm::dvec3 t, b;
-            orthonormalBasis(n, &t, &b);
-            const glm::dvec3 q = offFloatVertex(p, offset * n);
-            if (normalIsUp_)
-                placements_.push_back({q, t, n, false});
-            else
-                placements_.push_back({q, n, b, false});
-        }
-    }
-
     SourceLocation location_;
-    std::vector<Placement> placements_;
+    std::vector<VertexPlacement> placements_;
     int meshShape_ = -1;
-    double normalOffset_ = 0;
-    std::string orientation_;
-    bool normalIsUp_ = false;
+    VertexFrameOptions frameOptions_;
     int64_t frameBegin_ = -1, frameEnd_ = -1;
 };
 

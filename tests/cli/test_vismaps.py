@@ -51,6 +51,19 @@ class DefaultScene(unittest.TestCase):
         self.assertEqual(s["texels_computed"], 3 * 32 * 32 * 2304)  # top + 4 half faces
         self.assertEqual(s["rays_traced"], s["texels_computed"])
         self.assertTrue(s["accelerator_built"])
+        # A terrain sees some of its sky blocked, never all of it.
+        self.assertGreater(s["rays_blocked"], 0)
+        self.assertLess(s["rays_blocked"], s["rays_traced"])
+        # Where the time went; tracing dominates, every stage ran.
+        stages = s["stage_seconds"]
+        self.assertEqual(sorted(stages), sorted(["placement", "ray_generation", "visibility",
+                                                 "film", "file_io"]))
+        for name, seconds in stages.items():
+            self.assertGreater(seconds, 0, name)
+        self.assertGreater(stages["visibility"], stages["placement"])
+        self.assertGreater(s["peak_rss_bytes"], 1 << 20)
+        # Written in place atomically: no temporary file is left beside the maps.
+        self.assertEqual([f for f in os.listdir(self.full) if ".tmp" in f], [])
 
     def test_frame_range_gives_the_same_bytes(self):
         part = os.path.join(self.tmp, "part")

@@ -7,3 +7,12 @@ target_compile_definitions(gl_tests PRIVATE
   PBRT_GL_TEST_NOT_A_LIBRARY="${CMAKE_CURRENT_SOURCE_DIR}/gl_context_test.cpp")
 # One process per test case: each back end's tests also pass alone.
 gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# The hemicube renderer's per-face culling: culled maps byte for byte equal to drawing every
+# triangle (the bunny from the shared scenes, skipped if missing; synthetic boundary cases).
+add_executable(gl_hemicube_tests gl_hemicube_test.cpp)
+target_link_libraries(gl_hemicube_tests PRIVATE pbrt_gl GTest::gtest GTest::gtest_main)
+target_compile_options(gl_hemicube_tests PRIVATE ${PBRT_WARNING_FLAGS})
+target_compile_definitions(gl_hemicube_tests PRIVATE
+  PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}")
+gtest_discover_tests(gl_hemicube_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -27,6 +27,14 @@ if(NOT PBRT_EGL_INCLUDE_DIR OR NOT PBRT_OSMESA_INCLUDE_DIR)
     "libosmesa6-dev (scripts/install-deps.sh)")
 endif()
 
+# meshoptimizer builds the meshlets the hemicube renderer culls per face (Debian package
+# libmeshoptimizer-dev).
+find_package(meshoptimizer QUIET CONFIG)
+if(NOT meshoptimizer_FOUND)
+  message(FATAL_ERROR "meshoptimizer was not found: install the Debian package "
+    "libmeshoptimizer-dev (scripts/install-deps.sh) or set meshoptimizer_DIR")
+endif()
+
 set(PBRT_GLAD_API "gl:core=4.5")
 set(PBRT_GLAD_EXTENSIONS "GL_KHR_debug")
 set(glad_dir ${CMAKE_BINARY_DIR}/generated/glad)
@@ -47,7 +55,8 @@ add_library(pbrt_gl STATIC gl_context.cpp gl_util.cpp gl_hemicube.cpp gl_hemicub
 target_include_directories(pbrt_gl
   PUBLIC ${PROJECT_SOURCE_DIR}/src/plugins ${glad_dir}/include
   PRIVATE ${PBRT_EGL_INCLUDE_DIR} ${PBRT_OSMESA_INCLUDE_DIR})
-target_link_libraries(pbrt_gl PUBLIC pbrt_core PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(pbrt_gl PUBLIC pbrt_core PRIVATE ${CMAKE_DL_LIBS} Threads::Threads
+  meshoptimizer::meshoptimizer)
 target_compile_options(pbrt_gl PRIVATE ${PBRT_WARNING_FLAGS})
 # Linked into MODULE plugins built with hidden visibility: keep its symbols inside each one.
 set_target_properties(pbrt_gl PROPERTIES POSITION_INDEPENDENT_CODE ON

@@ -16,7 +16,10 @@ std::vector<ParamSpec> GlHemicubeIntegrator::commonParams(bool fast) {
         {"float", "near", "0",
          "near plane distance in scene units; 0 = none: every triangle in front of the eye is "
          "drawn (see docs/hardware.md for the bias of a near plane)"},
-        {"integer", "batch", "64", "frames rendered into one target and read back at once"}};
+        {"integer", "batch", "64", "frames rendered into one target and read back at once"},
+        {"bool", "cull", "true",
+         "draw for each face only the meshlets inside its frustum (and above the horizon of a "
+         "local frame); false draws every triangle for every face (the same maps, slower)"}};
     if (fast) {
         params.push_back({"string", "filename", "hemicube_fast.vismap",
                           "vismap written per frame (base.<frame>.ext in a sequence)"});
@@ -54,6 +57,7 @@ GlHemicubeIntegrator::Settings GlHemicubeIntegrator::readSettings(const PluginPa
     s.batch = params.getInt("batch");
     if (s.batch < 1 || s.batch > 4096)
         params.fail("batch", "'integer batch' must be between 1 and 4096");
+    s.cull = params.getBool("cull");
     if (fast) {
         int nx = params.getInt("xresolution"), ny = params.getInt("yresolution");
         if (nx != ny)
@@ -93,6 +97,7 @@ void GlHemicubeIntegrator::ensureRenderer(const Scene& scene) {
     options.global = settings_.global;
     options.nearPlane = settings_.nearPlane;
     options.maxBatch = settings_.batch;
+    options.cull = settings_.cull;
     renderer_ = std::make_unique<GlHemicubeRenderer>(*context_, scene.geometry(), options);
     Stats::instance().setValue("gl_renderer", jsonQuote(context_->summary()));
 }
@@ -109,6 +114,8 @@ void GlHemicubeIntegrator::preprocessBatch(const Scene& scene,
         }
     if (todo.empty()) return;
     std::vector<std::vector<uint8_t>> faces = renderer_->render(placements);
+    // The renderer's running total (setValue replaces the entry).
+    Stats::instance().setValue("gl_triangles_drawn", std::to_string(renderer_->trianglesDrawn()));
     const int R = settings_.resolution, F = renderer_->faceCount();
     for (size_t k = 0; k < todo.size(); ++k) {
         if (!settings_.fast) {

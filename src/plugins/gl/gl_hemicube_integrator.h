@@ -28,6 +28,7 @@ class GlHemicubeIntegrator : public SurfaceIntegrator {
         int resolution = 0;    // texels per face side (the film's, or the fast variant's)
         double nearPlane = 0;  // scene units
         int batch = 64;
+        bool cull = true;         // per-face meshlet culling (the same maps, faster)
         std::string filename;     // fast variants
         SourceLocation location;  // of the directive, for errors
     };

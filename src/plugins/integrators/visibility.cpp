@@ -40,28 +40,51 @@ class VisibilityIntegrator final : public SurfaceIntegrator {
     void evaluate(const Scene& scene, const FrameContext&, const SampleBlock& block,
                   const RayBlock& rays, ValueBlock& out) const override {
         const size_t n = block.samples.size();
-        // Samples without a ray (weight 0) are not traced and read 0.
-        std::vector<Ray> traced;
-        std::vector<uint32_t> which;
-        traced.reserve(n);
-        which.reserve(n);
-        for (size_t i = 0; i < n; ++i) {
-            if (rays.weights[i] == 0.0f) continue;
-            Ray r = rays.rays[i];
-            r.tMax = std::min(r.tMax, maxDistance_);
-            traced.push_back(r);
-            which.push_back(static_cast<uint32_t>(i));
-        }
-        std::vector<uint8_t> blocked(traced.size(), 0);
-        if (!traced.empty())
-            scene.accelerator().occluded(traced.data(), traced.size(), blocked.data());
-        Stats::instance().raysTraced += static_cast<int64_t>(traced.size());
+        thread_local std::vector<uint8_t> blocked;
+        blocked.assign(n, 0);
         out.values.assign(n, glm::vec3(0.0f));
-        for (size_t k = 0; k < traced.size(); ++k)
-            out.values[which[k]] = glm::vec3(blocked[k] ? 0.0f : 1.0f);
+        // Usually every sample has a ray that maxdistance does not shorten: the rays go to the
+        // accelerator as they are. Otherwise the traced ones are gathered first.
+        bool direct = true;
+        for (size_t i = 0; i < n && direct; ++i)
+            direct = rays.weights[i] != 0.0f && shortened(rays.rays[i]).tMax == rays.rays[i].tMax;
+        int64_t traced = 0, hits = 0;
+        if (direct) {
+            if (n > 0) scene.accelerator().occluded(rays.rays.data(), n, blocked.data());
+            traced = static_cast<int64_t>(n);
+            for (size_t i = 0; i < n; ++i) {
+                hits += blocked[i];
+                out.values[i] = glm::vec3(blocked[i] ? 0.0f : 1.0f);
+            }
+        } else {
+            // Samples without a ray (weight 0) are not traced and read 0.
+            thread_local std::vector<Ray> gathered;
+            thread_local std::vector<uint32_t> which;
+            gathered.clear();
+            which.clear();
+            for (size_t i = 0; i < n; ++i) {
+                if (rays.weights[i] == 0.0f) continue;
+                gathered.push_back(shortened(rays.rays[i]));
+                which.push_back(static_cast<uint32_t>(i));
+            }
+            if (!gathered.empty())
+                scene.accelerator().occluded(gathered.data(), gathered.size(), blocked.data());
+            traced = static_cast<int64_t>(gathered.size());
+            for (size_t k = 0; k < gathered.size(); ++k) {
+                hits += blocked[k];
+                out.values[which[k]] = glm::vec3(blocked[k] ? 0.0f : 1.0f);
+            }
+        }
+        Stats::instance().raysTraced += traced;
+        Stats::instance().raysBlocked += hits;
     }
 
   private:
+    Ray shortened(Ray r) const {
+        r.tMax = std::min(r.tMax, maxDistance_);
+        return r;
+    }
+
     float maxDistance_;
 };
 

@@ -66,7 +66,20 @@ class HemicubeSampler final : public Sampler {
             // One sample per face: the whole face, whatever the horizon.
             TexelRange r = (local_ && samplesPerSide_ > 1) ? localTexelRange(face, samplesPerSide_)
                                                            : fullTexelRange(samplesPerSide_);
-            faces_.push_back({face, r});
+            faces_.push_back({face, r, {}});
+        }
+        // The samples of a face are the same in every frame: made once, copied per block.
+        const double scale = static_cast<double>(gridResolution_) / samplesPerSide_;
+        for (FaceRange& f : faces_) {
+            f.samples.reserve(static_cast<size_t>(f.range.count()));
+            for (int j = f.range.j0; j < f.range.j1; ++j)
+                for (int i = f.range.i0; i < f.range.i1; ++i) {
+                    CameraSample s;
+                    s.imageX = static_cast<float>((i + 0.5) * scale);
+                    s.imageY = static_cast<float>((j + 0.5) * scale);
+                    s.time = static_cast<float>(cubeFaceIndex(f.face));
+                    f.samples.push_back(s);
+                }
         }
     }
 
@@ -88,22 +101,14 @@ class HemicubeSampler final : public Sampler {
         block.x1 = std::max(block.x0 + 1, static_cast<int>(f.range.i1 * scale));
         block.y0 = static_cast<int>(f.range.j0 * scale);
         block.y1 = std::max(block.y0 + 1, static_cast<int>(f.range.j1 * scale));
-        block.samples.clear();
-        block.samples.reserve(static_cast<size_t>(f.range.count()));
-        for (int j = f.range.j0; j < f.range.j1; ++j)
-            for (int i = f.range.i0; i < f.range.i1; ++i) {
-                CameraSample s;
-                s.imageX = static_cast<float>((i + 0.5) * scale);
-                s.imageY = static_cast<float>((j + 0.5) * scale);
-                s.time = static_cast<float>(block.face);
-                block.samples.push_back(s);
-            }
+        block.samples.assign(f.samples.begin(), f.samples.end());
     }
 
   private:
     struct FaceRange {
         CubeFace face;
         TexelRange range;
+        std::vector<CameraSample> samples;
     };
     int samplesPerSide_;
     bool local_;
