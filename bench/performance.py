@@ -217,8 +217,7 @@ def main():
                                          'Film "hemicube_vismap" "string filename" "m.vismap"',
                                          camera=camera))
                 run_pbrt(scene, work, "0:%d" % min(frames, 4000))
-                maps = [os.path.join(work, f) for f in os.listdir(work) if f.endswith(".vismap")]
-                r = bench("decode", "--repeat", repeat, *maps)
+                r = bench("decode", "--repeat", repeat, work)
                 r["label"] = label
                 results["output"].append(r)
                 shutil.rmtree(work)

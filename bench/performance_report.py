@@ -35,8 +35,9 @@ def software_table(runs):
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         for run in r["runs"]:
-            best_bare = min(run["bare_seconds"], run["bare_incoherent_seconds"])
-            equal = run["blocked_pipeline"] == run["blocked_bare"] == run["blocked_closest_hit"]
+            best_bare = best_bare_seconds(run)
+            equal = (run["blocked_pipeline"] == run["blocked_bare"] ==
+                     run["blocked_closest_hit"] == run["blocked_packet16"])
             lines.append("| %s (%d tri) | %s %d² | %d | %.1f | %.1f | %.1f | %.1f | %.0f%% (%.0f%% "
                          "with files) | %.2fx (%.2fx) | %s |" % (
                              r["label"], r["triangles"], r["frame_type"], r["resolution"],
@@ -51,6 +52,10 @@ def software_table(runs):
                                  run["blocked_pipeline"], run["blocked_bare"],
                                  run["blocked_closest_hit"])))
     return "\n".join(lines)
+
+
+def best_bare_seconds(run):
+    return min(run["bare_seconds"], run["bare_incoherent_seconds"], run["packet16_seconds"])
 
 
 def by_threads(r, threads):
@@ -84,10 +89,8 @@ def main():
     # Targets over every mesh and frame type, two threads.
     two = [by_threads(r, max(x["threads"] for x in r["runs"])) for r in sw]
     one = [by_threads(r, 1) for r in sw]
-    bare_ratio = min(min(t["bare_seconds"], t["bare_incoherent_seconds"]) /
-                     t["pipeline_noop_seconds"] for t in two)
-    bare_ratio_files = min(min(t["bare_seconds"], t["bare_incoherent_seconds"]) /
-                           t["pipeline_seconds"] for t in two)
+    bare_ratio = min(best_bare_seconds(t) / t["pipeline_noop_seconds"] for t in two)
+    bare_ratio_files = min(best_bare_seconds(t) / t["pipeline_seconds"] for t in two)
     ao_ratio = min(t["closest_hit_seconds"] / t["pipeline_noop_seconds"] for t in two)
     ao_ratio_files = min(t["closest_hit_seconds"] / t["pipeline_seconds"] for t in two)
     v["bare_ratio"] = "%.0f%%" % (100 * bare_ratio)
@@ -98,6 +101,10 @@ def main():
     v["ao_verdict"] = verdict(ao_ratio, 2.0)
     coherent = [t["bare_seconds"] / t["bare_incoherent_seconds"] for t in two]
     v["coherent_ratio"] = "%.2f to %.2f" % (min(coherent), max(coherent))
+    packets = [t["packet16_seconds"] / t["bare_incoherent_seconds"] for t in two]
+    v["packet_ratio"] = "%.2f to %.2f" % (min(packets), max(packets))
+    blocked = [t["blocked_pipeline"] / t["rays"] for t in two]
+    v["blocked_share"] = "%.0f%% to %.0f%%" % (100 * min(blocked), 100 * max(blocked))
     speedups = [o["pipeline_seconds"] / t["pipeline_seconds"] for o, t in zip(one, two) if o]
     speedups_noop = [o["pipeline_noop_seconds"] / t["pipeline_noop_seconds"]
                      for o, t in zip(one, two) if o]
@@ -127,15 +134,17 @@ def main():
     gl = res["gl"]
     rows = ["| mesh | triangles | plain per-face readback (ms) | batched, no culling (ms) | "
             "optimized (ms) | optimized / plain | triangles drawn per hemicube (of 5x) | "
-            "Embree, 1 thread (ms) | maps identical |", "|---|---|---|---|---|---|---|---|---|"]
+            "Embree, 1 thread (ms) | culled = unculled | per-face texels differing |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
     for g in gl:
-        rows.append("| %s | %s | %.2f | %.2f | %.2f | %.1fx | %s (%s) | %.3f | %s |" % (
+        rows.append("| %s | %s | %.2f | %.2f | %.2f | %.1fx | %s (%s) | %.3f | %s | %d of %s |" % (
             g["label"], "{:,}".format(g["triangles"]), g["plain_ms_per_hemicube"],
             g["unculled_ms_per_hemicube"], g["optimized_ms_per_hemicube"],
             g["plain_ms_per_hemicube"] / g["optimized_ms_per_hemicube"],
             "{:,.0f}".format(g["optimized_triangles_per_hemicube"]),
             "{:,.0f}".format(g["unculled_triangles_per_hemicube"]),
-            g["embree_ms_per_hemicube"], g["maps_identical"]))
+            g["embree_ms_per_hemicube"], "yes" if g["maps_identical"] == "true" else "NO",
+            g["plain_texels_differing"], "{:,}".format(g["texels_compared"])))
     v["gl_table"] = "\n".join(rows)
     gl_ratio = min(g["plain_ms_per_hemicube"] / g["optimized_ms_per_hemicube"] for g in gl)
     v["gl_ratio"] = "%.1fx" % gl_ratio

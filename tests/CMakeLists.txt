@@ -47,6 +47,10 @@ set_tests_properties(cli_vismaps PROPERTIES TIMEOUT 600 ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 add_subdirectory(gl)
 
+add_test(NAME cli_reliability COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_reliability.py)
+set_tests_properties(cli_reliability PROPERTIES TIMEOUT 600 ENVIRONMENT
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
 add_test(NAME cli_hardware COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hardware.py)
 set_tests_properties(cli_hardware PROPERTIES TIMEOUT 900 ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -11,7 +11,7 @@
 //       closest-hit query per ray, one vertex per task).
 //   pbrt-bench load SCENE.pbrt
 //       Parse, geometry and BVH build times of a scene; the parser's rate in MB/s.
-//   pbrt-bench decode FILE.vismap...
+//   pbrt-bench decode FILE.vismap... | DIRECTORY...
 //       Bytes per map against one bit per texel, and the decoding rate (files read first).
 //
 // The GL benchmarks (the optimized integrator against a plain per-face render and readback)
@@ -224,6 +224,48 @@ int64_t bareLoop(const BareEmbree& embree, const std::vector<Mat4>& frames,
     return blocked;
 }
 
+// Packets of 16 consecutive rays of a face (a row segment), SOA, rtcOccluded16.
+int64_t packetLoop(const BareEmbree& embree, const std::vector<Mat4>& frames,
+                   const std::vector<FaceDirections>& faces, bool global) {
+    std::atomic<int64_t> blocked{0};
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, frames.size()), [&](const tbb::blocked_range<size_t>& range) {
+            int64_t count = 0;
+            alignas(64) RTCRay16 packet;
+            alignas(64) int valid[16];
+            for (size_t k = range.begin(); k != range.end(); ++k)
+                for (const FaceDirections& f : faces)
+                    for (size_t start = 0; start < f.local.size(); start += 16) {
+                        const size_t n = std::min<size_t>(16, f.local.size() - start);
+                        for (size_t r = 0; r < 16; ++r) {
+                            valid[r] = r < n ? -1 : 0;
+                            if (r >= n) continue;
+                            RTCRay e;
+                            fillRay(frames[k], global, f.local[start + r], embree.scale(), e);
+                            packet.org_x[r] = e.org_x;
+                            packet.org_y[r] = e.org_y;
+                            packet.org_z[r] = e.org_z;
+                            packet.tnear[r] = e.tnear;
+                            packet.dir_x[r] = e.dir_x;
+                            packet.dir_y[r] = e.dir_y;
+                            packet.dir_z[r] = e.dir_z;
+                            packet.time[r] = 0;
+                            packet.tfar[r] = e.tfar;
+                            packet.mask[r] = e.mask;
+                            packet.id[r] = 0;
+                            packet.flags[r] = 0;
+                        }
+                        RTCIntersectContext context;
+                        rtcInitIntersectContext(&context);
+                        rtcOccluded16(valid, embree.scene(), &context, &packet);
+                        for (size_t r = 0; r < n; ++r)
+                            count += packet.tfar[r] == -std::numeric_limits<float>::infinity();
+                    }
+            blocked += count;
+        });
+    return blocked;
+}
+
 // The usual ambient-occlusion baker: one task per vertex, one closest-hit query per ray.
 int64_t closestHitLoop(const BareEmbree& embree, const std::vector<Mat4>& frames,
                        const std::vector<FaceDirections>& faces, bool global) {
@@ -301,7 +343,9 @@ int software(const Args& args) {
     std::vector<std::string> runs;
     for (int64_t threads : threadCounts) {
         setThreadCount(static_cast<int>(threads));
-        double full = 1e300, noop = 1e300, bare = 1e300, bareIncoherent = 1e300, ao = 1e300;
+        double full = 1e300, noop = 1e300, bare = 1e300, bareIncoherent = 1e300, ao = 1e300,
+               packets = 1e300;
+        int64_t packetBlocked = 0;
         PipelineResult fullRun, noopRun;
         int64_t bareBlocked = 0, aoBlocked = 0;
         for (int r = 0; r < repeat; ++r) {
@@ -319,6 +363,9 @@ int software(const Args& args) {
             bareLoop(embree, frames, faces, global, false);
             bareIncoherent = std::min(bareIncoherent, t.seconds());
             t = Timer();
+            packetBlocked = packetLoop(embree, frames, faces, global);
+            packets = std::min(packets, t.seconds());
+            t = Timer();
             aoBlocked = closestHitLoop(embree, frames, faces, global);
             ao = std::min(ao, t.seconds());
         }
@@ -331,6 +378,8 @@ int software(const Args& args) {
         run.add("bare_seconds", bare);
         run.add("bare_incoherent_seconds", bareIncoherent);
         run.add("closest_hit_seconds", ao);
+        run.add("packet16_seconds", packets);
+        run.add("blocked_packet16", packetBlocked);
         run.add("pipeline_mrays_per_s", rays / full * 1e-6);
         run.add("pipeline_noop_mrays_per_s", rays / noop * 1e-6);
         run.add("bare_mrays_per_s", rays / bare * 1e-6);
@@ -394,7 +443,17 @@ int load(const Args& args) {
 int decode(const Args& args) {
     std::vector<std::string> contents;
     uint64_t bytes = 0, texels = 0, payload = 0;
-    for (const std::string& path : args.positionals()) {
+    std::vector<std::string> paths;
+    for (const std::string& arg : args.positionals()) {
+        if (!std::filesystem::is_directory(arg)) {
+            paths.push_back(arg);
+            continue;
+        }
+        for (const auto& entry : std::filesystem::directory_iterator(arg))
+            if (entry.path().extension() == ".vismap") paths.push_back(entry.path().string());
+    }
+    std::sort(paths.begin(), paths.end());
+    for (const std::string& path : paths) {
         std::ifstream in(path, std::ios::binary);
         contents.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
         bytes += contents.back().size();

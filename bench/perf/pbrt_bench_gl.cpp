@@ -4,7 +4,8 @@
 // three ways, all on one context: the optimized integrator's (culling, one target and one
 // readback per batch of frames), the same without culling, and a plain per-face render and
 // readback (one draw of every triangle and one glReadPixels per face, the seed's
-// "six readbacks per hemicube"). The maps of all three are compared byte for byte. The Embree
+// "six readbacks per hemicube"). The culled and unculled maps must be identical byte for
+// byte (exit status 3 otherwise); the texels where the per-face maps differ are counted. The Embree
 // rate on the same frames (the pipeline's accelerator, occlusion streams) is measured too, so
 // that the report can say where rasterization would overtake ray tracing.
 #include <embree3/rtcore.h>
@@ -95,8 +96,32 @@ int gl(const Args& args) {
         options.perFaceReadback = true;
         plain = timeRenderer(*context, geometry, options, frames, repeat);
     }
-    const bool identical =
-        optimized.maps == unculled.maps && (skipPlain || optimized.maps == plain.maps);
+    // Where two ways disagree, the first texel that differs, on stderr.
+    auto same = [&](const GlTiming& a, const GlTiming& b, const char* what) {
+        for (size_t k = 0; k < a.maps.size(); ++k)
+            for (size_t t = 0; t < a.maps[k].size(); ++t)
+                if (a.maps[k][t] != b.maps[k][t]) {
+                    const size_t perFace = static_cast<size_t>(resolution) * resolution;
+                    std::cerr << "pbrt-bench gl: " << what << " differ: frame " << k << ", face "
+                              << t / perFace << ", texel (" << t % perFace % resolution << ", "
+                              << t % perFace / resolution << "): " << int(a.maps[k][t])
+                              << " against " << int(b.maps[k][t]) << "\n";
+                    return false;
+                }
+        return true;
+    };
+    const bool identical = same(optimized, unculled, "culled and unculled maps");
+    // Per face the viewport sits at the origin, in the batch at an offset of up to thousands of
+    // pixels; the rasterizer snaps vertices to its sub-pixel grid after adding that offset in
+    // float, so an edge within 1/256 pixel of a texel centre may land on either side. Those
+    // texels are counted, not required to match.
+    int64_t plainDiffer = 0, texels = 0;
+    if (!skipPlain)
+        for (size_t k = 0; k < plain.maps.size(); ++k)
+            for (size_t t = 0; t < plain.maps[k].size(); ++t) {
+                plainDiffer += plain.maps[k][t] != unculled.maps[k][t];
+                ++texels;
+            }
 
     // Embree on the same frames, through the pipeline's own accelerator and camera arithmetic:
     // the occlusion streams of the visibility integrator, one face per call.
@@ -152,6 +177,10 @@ int gl(const Args& args) {
     result.add("embree_threads", 1);
     result.add("embree_rays", rays);
     result.add("maps_identical", identical ? "true" : "false");
+    if (!skipPlain) {
+        result.add("plain_texels_differing", plainDiffer);
+        result.add("texels_compared", texels);
+    }
     std::cout << result.str() << "\n";
     return identical ? 0 : 3;
 }

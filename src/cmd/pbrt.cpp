@@ -2,6 +2,7 @@
 //
 // Exit status: 0 success, 1 scene (or output) error, 2 usage error.
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/loader.h"
 #include "core/parallel.h"
 #include "core/parser.h"
@@ -39,14 +41,18 @@ options:
   --quiet             no progress bar and no informational messages (warnings still shown)
   --stats FILE        write what the run did as JSON (plugins, rays, texels, files, ...)
   --frames A:B        render only frames A <= i < B of a sequence (A: or :B leave one open)
+  --resume            skip the frames whose files an earlier run left complete and valid
+
+Ctrl-C (SIGINT) or SIGTERM stops a sequence after the frames in flight (exit status 130);
+rerun with --resume to render the rest. A second Ctrl-C stops at once.
 
 plugins are found in the core's plugin directory and in PBRT_PLUGIN_PATH (colon-separated).
-exit status: 0 success, 1 scene error, 2 usage error.
+exit status: 0 success, 1 scene error, 2 usage error, 130 stopped by a signal.
 )";
 
 struct Options {
     std::vector<std::string> scenes;
-    bool check = false, listPlugins = false, quiet = false, reference = false;
+    bool check = false, listPlugins = false, quiet = false, reference = false, resume = false;
     std::string describe, statsFile;
     int threads = 0;
     int64_t frameBegin = -1, frameEnd = -1;
@@ -99,6 +105,8 @@ Options parseArguments(int argc, char** argv) {
             o.describe = value(i, "--describe");
         } else if (a == "--quiet") {
             o.quiet = true;
+        } else if (a == "--resume") {
+            o.resume = true;
         } else if (a == "--frames") {
             parseFrameRange(value(i, "--frames"), o);
         } else if (a == "--stats") {
@@ -178,6 +186,10 @@ int main(int argc, char** argv) {
     }
 
     pbrt::setThreadCount(options.threads);
+    pbrt::installInterruptHandler();
+    // Past a file-size limit (ulimit -f) a write fails with EFBIG and is reported like a full
+    // disk, naming the file, instead of the signal ending the process.
+    std::signal(SIGXFSZ, SIG_IGN);
     pbrt::Diagnostics diagnostics;
     int status = 0;
     try {
@@ -198,7 +210,11 @@ int main(int argc, char** argv) {
             job.options.quiet = options.quiet;
             job.options.frameBegin = options.frameBegin;
             job.options.frameEnd = options.frameEnd;
+            job.options.resume = options.resume;
             loaded.renderer->render(job);
+            pbrt::Stats& stats = pbrt::Stats::instance();
+            if (job.framesResumed > 0 || options.resume)
+                stats.setValue("frames_resumed", std::to_string(job.framesResumed));
             // Films' files in frame order, then any an integrator wrote itself (the fast GL
             // integrators sidestep the film).
             std::vector<std::string> others = pbrt::Stats::instance().filesWritten();
@@ -220,6 +236,16 @@ int main(int argc, char** argv) {
                 std::cerr << "pbrt: error: " << job.failedFrames.size()
                           << " frame(s) could not be rendered: " << list << "\n";
                 status = 1;
+            }
+            if (job.framesInterrupted > 0 || pbrt::interruptRequested()) {
+                stats.setValue("frames_interrupted", std::to_string(job.framesInterrupted));
+                std::cerr << "pbrt: stopped: " << job.framesInterrupted
+                          << " frame(s) were not rendered; the files written are complete. "
+                             "Run the same command with --resume to render the rest.\n";
+                status = 130;
+            } else if (options.resume && !options.quiet) {
+                std::cout << "pbrt: resumed: " << job.framesResumed
+                          << " frame(s) were already complete\n";
             }
         }
     } catch (const pbrt::SceneError& e) {

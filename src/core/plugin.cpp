@@ -1,6 +1,7 @@
 #include "core/plugin.h"
 
 #include <charconv>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -8,6 +9,16 @@ namespace pbrt {
 
 Plugin::~Plugin() = default;
 FilmFrame::~FilmFrame() = default;
+
+bool Film::frameFileComplete(const std::string& path, const FrameContext&) const {
+    std::error_code error;
+    return std::filesystem::is_regular_file(path, error);
+}
+
+bool SurfaceIntegrator::frameFileComplete(const std::string& path, const FrameContext&) const {
+    std::error_code error;
+    return std::filesystem::is_regular_file(path, error);
+}
 
 const char* categoryName(PluginCategory category) {
     switch (category) {

@@ -193,6 +193,10 @@ class SurfaceIntegrator : public Plugin {
     // Fills out.values for every sample. Thread-safe.
     virtual void evaluate(const Scene& scene, const FrameContext& frame, const SampleBlock& block,
                           const RayBlock& rays, ValueBlock& out) const = 0;
+    // The files the integrator itself writes for the frame (the fast GL ones), and whether one
+    // left by an earlier run is complete and holds this frame: see Film::frameFiles.
+    virtual std::vector<std::string> frameFiles(const FrameContext& /*frame*/) const { return {}; }
+    virtual bool frameFileComplete(const std::string& path, const FrameContext& frame) const;
 };
 
 // The accumulation of one frame; blocks arrive concurrently (disjoint pixels).
@@ -208,6 +212,12 @@ class Film : public Plugin {
   public:
     virtual ImageGeometry geometry() const = 0;
     virtual std::unique_ptr<FilmFrame> beginFrame(const FrameContext& frame) const = 0;
+    // For --resume: the files the film writes for the frame (none by default), and whether one
+    // left by an earlier run is complete and holds this frame (by default: it exists; files
+    // are written atomically, so one that exists is whole). A frame is skipped when its film
+    // and integrator name at least one file and every one is complete.
+    virtual std::vector<std::string> frameFiles(const FrameContext& /*frame*/) const { return {}; }
+    virtual bool frameFileComplete(const std::string& path, const FrameContext& frame) const;
 };
 
 struct Hit {

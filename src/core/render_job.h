@@ -15,6 +15,8 @@ struct RenderOptions {
     bool progress = true;  // draw a progress bar when stderr is a terminal
     // Frames [frameBegin, frameEnd) of a sequence (--frames A:B); -1 = not restricted.
     int64_t frameBegin = -1, frameEnd = -1;
+    // Skip the frames whose files an earlier run left complete (Film::frameFiles).
+    bool resume = false;
 };
 
 struct RenderJob {
@@ -30,6 +32,10 @@ struct RenderJob {
     // Frames that could not be rendered (bad input), each with the reason; the others are
     // rendered regardless. pbrt exits with status 1 if any frame failed.
     std::vector<std::pair<int64_t, std::string>> failedFrames;
+    // Frames skipped because an earlier run left their files complete (--resume).
+    int64_t framesResumed = 0;
+    // Frames not started because a stop was asked for (core/interrupt.h); 0 if none.
+    int64_t framesInterrupted = 0;
 };
 
 // The pipeline for one frame, shared by every renderer: integrator.preprocess, then for each

@@ -9,6 +9,8 @@
 #include <optional>
 #include <sstream>
 
+#include <glm/geometric.hpp>
+
 #include "core/hemicube.h"
 #include "core/image_io.h"
 #include "core/rle.h"
@@ -481,6 +483,29 @@ uint32_t crc32Ieee(const void* data, size_t size, uint32_t crc) {
     uint32_t c = crc ^ 0xFFFFFFFFu;
     for (size_t i = 0; i < size; ++i) c = table[(c ^ p[i]) & 0xFF] ^ (c >> 8);
     return c ^ 0xFFFFFFFFu;
+}
+
+}  // namespace pbrt
+
+namespace pbrt {
+
+bool vismapFileHoldsFrame(const std::string& path, VismapFrameType type, uint32_t width,
+                          uint32_t height, int64_t frameIndex, const Mat4& cameraToWorld) {
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error)) return false;
+    try {
+        const Vismap map = readVismapFile(path);
+        const VismapHeader& h = map.header;
+        auto near = [](const glm::dvec3& a, const glm::dvec3& b) {
+            return glm::length(a - b) <= 1e-12;
+        };
+        return h.frameType == type && h.width == width && h.height == height &&
+               h.frameIndex == frameIndex && h.position == glm::dvec3(cameraToWorld[3]) &&
+               near(h.view, glm::dvec3(cameraToWorld[2])) &&
+               near(h.up, glm::dvec3(cameraToWorld[1]));
+    } catch (const std::exception&) {
+        return false;
+    }
 }
 
 }  // namespace pbrt

@@ -36,6 +36,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "core/transform.h"
+
 namespace pbrt {
 
 // A bad vismap file or a bad Vismap handed to the writer. what() reads
@@ -140,6 +142,12 @@ Vismap decodeVismap(const std::string& bytes, const std::string& nameForMessages
 void writeVismapFile(const std::string& path, const Vismap& map);
 // Reads and decodes; throws VismapError naming the file.
 Vismap readVismapFile(const std::string& path);
+
+// For --resume: whether `path` is a whole, valid vismap (its CRC checks) of the given frame
+// type and size (per face) for frame `frameIndex` placed at `cameraToWorld` (the position bit
+// for bit, view and up to 1e-12). False for a missing, truncated, corrupt or different file.
+bool vismapFileHoldsFrame(const std::string& path, VismapFrameType type, uint32_t width,
+                          uint32_t height, int64_t frameIndex, const Mat4& cameraToWorld);
 
 // CRC-32 (IEEE 802.3 polynomial 0x04C11DB7, reflected; the checksum of PNG and gzip), written
 // here rather than taken from zlib: crc32Ieee("123456789", 9) == 0xCBF43926.

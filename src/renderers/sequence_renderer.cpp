@@ -5,6 +5,7 @@
 // depend on the thread count; a film or integrator writing base.ext writes base.<frame>.ext.
 // Parameters: see info() below (the table is the only source).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -14,6 +15,7 @@
 #include <glm/matrix.hpp>
 
 #include "core/hemicube.h"
+#include "core/interrupt.h"
 #include "core/parallel.h"
 #include "core/plugin.h"
 #include "core/progress.h"
@@ -50,7 +52,10 @@ class SequenceRenderer final : public Renderer {
               "\"file\" keeps the winding's, \"flip\" reverses them"},
              {"integer", "frames", "",
               "A B: render only frames A <= i < B (--frames A:B on "
-              "the command line overrides it)"}},
+              "the command line overrides it)"},
+             {"bool", "resume", "false",
+              "skip the frames whose files an earlier run left complete and valid (as "
+              "--resume on the command line)"}},
             {"sequence"},
             {}};
         return kInfo;
@@ -105,6 +110,7 @@ class SequenceRenderer final : public Renderer {
             for (size_t i = 0; i < positions.size(); ++i)
                 r->placements_.push_back({positions[i], views[i], ups[i], false});
         }
+        r->resume_ = params.getBool("resume");
         if (params.has("frames")) {
             std::vector<int> f = params.getInts("frames");
             if (f.size() != 2 || f[0] < 0 || f[1] < f[0])
@@ -156,22 +162,33 @@ class SequenceRenderer final : public Renderer {
                                                    skippedList + (skipped > 10 ? ", ..." : ""));
 
         placementTimer.reset();
+        if (resume_ || job.options.resume) frames = incompleteFrames(job, frames);
         ProgressReporter progress(
-            end - begin, "Frames",
+            static_cast<int64_t>(frames.size()), "Frames",
             job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
         std::vector<std::vector<std::string>> written(frames.size());
         const bool parallelFrames = job.integrator.providesParallelFrames();
         if (parallelFrames) {
+            std::atomic<int64_t> notStarted{0};
             parallelFor(static_cast<int64_t>(frames.size()), [&](int64_t k) {
+                if (interruptRequested()) {
+                    ++notStarted;
+                    return;
+                }
                 written[k] = renderFrame(job, frames[k], nullptr, /*parallelBlocks=*/false);
                 progress.update(1);
             });
+            job.framesInterrupted = notStarted;
         } else {
             // In order, on this thread (GL integrators keep their context on it), in the
             // batches the integrator asks for.
             const size_t batch =
                 static_cast<size_t>(std::max(1, job.integrator.preferredBatchSize()));
             for (size_t start = 0; start < frames.size(); start += batch) {
+                if (interruptRequested()) {
+                    job.framesInterrupted = static_cast<int64_t>(frames.size() - start);
+                    break;
+                }
                 size_t end = std::min(frames.size(), start + batch);
                 if (batch > 1)
                     job.integrator.preprocessBatch(
@@ -189,6 +206,36 @@ class SequenceRenderer final : public Renderer {
     }
 
   private:
+    // The frames whose files (the film's and the integrator's) are not all there and whole;
+    // the others are counted in job.framesResumed. A frame that writes no file at all is
+    // always rendered.
+    static std::vector<FrameContext> incompleteFrames(RenderJob& job,
+                                                      const std::vector<FrameContext>& frames) {
+        std::vector<uint8_t> complete(frames.size(), 0);
+        parallelFor(static_cast<int64_t>(frames.size()), [&](int64_t k) {
+            const FrameContext& f = frames[k];
+            bool any = false, all = true;
+            for (const std::string& path : job.film.frameFiles(f)) {
+                any = true;
+                all = all && job.film.frameFileComplete(path, f);
+            }
+            for (const std::string& path : job.integrator.frameFiles(f)) {
+                any = true;
+                all = all && job.integrator.frameFileComplete(path, f);
+            }
+            complete[k] = any && all;
+        });
+        std::vector<FrameContext> todo;
+        for (size_t k = 0; k < frames.size(); ++k) {
+            if (complete[k]) {
+                ++job.framesResumed;
+            } else {
+                todo.push_back(frames[k]);
+            }
+        }
+        return todo;
+    }
+
     // False (with the reason) for a placement that cannot be oriented. The camera-to-world
     // matrix is built directly from position, view and up (no look point, no inverse), so the
     // frame stored in each vismap is exactly the placement given.
@@ -208,6 +255,7 @@ class SequenceRenderer final : public Renderer {
     int meshShape_ = -1;
     VertexFrameOptions frameOptions_;
     int64_t frameBegin_ = -1, frameEnd_ = -1;
+    bool resume_ = false;
 };
 
 }  // namespace pbrt

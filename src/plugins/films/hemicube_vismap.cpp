@@ -64,6 +64,14 @@ class HemicubeVismapFilm final : public Film {
             type_, resolution_, resolution_, insertFileSuffix(filename_, frame.fileSuffix), frame);
     }
 
+    std::vector<std::string> frameFiles(const FrameContext& frame) const override {
+        return {insertFileSuffix(filename_, frame.fileSuffix)};
+    }
+    bool frameFileComplete(const std::string& path, const FrameContext& frame) const override {
+        return vismapFileHoldsFrame(path, type_, resolution_, resolution_, frame.index,
+                                    frame.cameraToWorld);
+    }
+
   private:
     int resolution_;
     std::string filename_;

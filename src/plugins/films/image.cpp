@@ -80,6 +80,10 @@ class ImageFilm final : public Film {
         return std::make_unique<Frame>(geometry_, insertFileSuffix(filename_, frame.fileSuffix));
     }
 
+    std::vector<std::string> frameFiles(const FrameContext& frame) const override {
+        return {insertFileSuffix(filename_, frame.fileSuffix)};
+    }
+
   private:
     class Frame final : public FilmFrame {
       public:

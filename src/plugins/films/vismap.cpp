@@ -58,6 +58,14 @@ class VismapFilm final : public Film {
                                                  frame);
     }
 
+    std::vector<std::string> frameFiles(const FrameContext& frame) const override {
+        return {insertFileSuffix(filename_, frame.fileSuffix)};
+    }
+    bool frameFileComplete(const std::string& path, const FrameContext& frame) const override {
+        return vismapFileHoldsFrame(path, VismapFrameType::Image, width_, height_, frame.index,
+                                    frame.cameraToWorld);
+    }
+
   private:
     int width_, height_;
     std::string filename_;

@@ -143,6 +143,19 @@ void GlHemicubeIntegrator::preprocessBatch(const Scene& scene,
     }
 }
 
+std::vector<std::string> GlHemicubeIntegrator::frameFiles(const FrameContext& frame) const {
+    if (!settings_.fast) return {};  // the film writes the frame
+    return {insertFileSuffix(settings_.filename, frame.fileSuffix)};
+}
+
+bool GlHemicubeIntegrator::frameFileComplete(const std::string& path,
+                                             const FrameContext& frame) const {
+    const uint32_t R = static_cast<uint32_t>(settings_.resolution);
+    return vismapFileHoldsFrame(path,
+                                settings_.global ? VismapFrameType::Global : VismapFrameType::Local,
+                                R, R, frame.index, frame.cameraToWorld);
+}
+
 void GlHemicubeIntegrator::preprocess(const Scene& scene, const FrameContext& frame) {
     // Frames come in order: what lies behind is no longer needed.
     cached_.erase(cached_.begin(), cached_.lower_bound(frame.index));

@@ -47,6 +47,8 @@ class GlHemicubeIntegrator : public SurfaceIntegrator {
     bool providesParallelFrames() const override { return false; }
     int preferredBatchSize() const override { return settings_.batch; }
     bool countsOwnTexels() const override { return settings_.fast; }
+    std::vector<std::string> frameFiles(const FrameContext& frame) const override;
+    bool frameFileComplete(const std::string& path, const FrameContext& frame) const override;
 
     void preprocessBatch(const Scene& scene, const std::vector<FrameContext>& frames) override;
     void preprocess(const Scene& scene, const FrameContext& frame) override;
