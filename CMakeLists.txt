@@ -56,6 +56,18 @@ if(PBRT_BUILD_BENCHMARKS)
   add_subdirectory(bench/perf)
 endif()
 
+# libFuzzer targets for the scene parser and the vismap decoder (fuzz/, scripts/fuzz.sh); clang
+# only. Build just them with `cmake --build <dir> --target pbrt_fuzzers`.
+option(PBRT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(PBRT_BUILD_FUZZERS)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_subdirectory(fuzz)
+  else()
+    message(WARNING "PBRT_BUILD_FUZZERS needs clang (libFuzzer); "
+      "${CMAKE_CXX_COMPILER_ID} cannot build the fuzz targets: they are left out")
+  endif()
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -12,7 +12,8 @@ target_compile_definitions(core_tests PRIVATE
   PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}"
   PBRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   PBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
+# Labels (core, pipeline, cli) pick the subset scripts/sanitize.sh --subset runs.
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 add_subdirectory(plugins)
 
@@ -29,7 +30,7 @@ target_compile_definitions(pipeline_tests PRIVATE
   PBRT_UNSAFE_MODULE_DIR="${PBRT_UNSAFE_MODULE_DIR}")
 # The tests load the real plugins and the test modules at run time.
 add_dependencies(pipeline_tests test_plugins pbrt_all_plugins)
-gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS pipeline)
 
 # A plugin built outside the tree against the installed package, loaded into installed pbrt.
 add_test(NAME external_plugin
@@ -39,18 +40,31 @@ set_tests_properties(external_plugin PROPERTIES TIMEOUT 300)
 # The command line, through the real executable.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py)
-set_tests_properties(cli PROPERTIES TIMEOUT 300 ENVIRONMENT
+set_tests_properties(cli PROPERTIES TIMEOUT 300 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 
 add_test(NAME cli_vismaps COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_vismaps.py)
-set_tests_properties(cli_vismaps PROPERTIES TIMEOUT 600 ENVIRONMENT
+set_tests_properties(cli_vismaps PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
+
+# Malformed scenes (tests/data/malformed/) and damaged vismaps: exit 1 with a located error.
+add_test(NAME cli_malformed COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_malformed.py)
+set_tests_properties(cli_malformed PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 add_subdirectory(gl)
 
 add_test(NAME cli_reliability COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_reliability.py)
-set_tests_properties(cli_reliability PROPERTIES TIMEOUT 600 ENVIRONMENT
+set_tests_properties(cli_reliability PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 add_test(NAME cli_hardware COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hardware.py)
-set_tests_properties(cli_hardware PROPERTIES TIMEOUT 900 ENVIRONMENT
+set_tests_properties(cli_hardware PROPERTIES TIMEOUT 900 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# A short fuzz run: builds the libFuzzer targets with clang into build-fuzz/ (fuzz/), replays
+# fuzz/regressions/, then fuzzes each target for 20 s. Skipped (exit 77) where clang++ or its
+# libFuzzer runtime is missing. The timeout covers a clean clang build of the core on 2 cores.
+add_test(NAME fuzz_short
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --seconds 20 --skip-code 77)
+set_tests_properties(fuzz_short PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77 LABELS fuzz
+  ENVIRONMENT "PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")

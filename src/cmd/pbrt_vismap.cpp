@@ -13,9 +13,11 @@
 
 #include <algorithm>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -85,9 +87,17 @@ std::string vec(const glm::dvec3& v) {
     return buf;
 }
 
+// The whole file, or a VismapError with the reason it cannot be read (as readVismapFile gives:
+// a directory would otherwise read as an empty, "truncated" file).
 std::string readBytes(const std::string& path) {
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        throw pbrt::VismapError(path, pbrt::VismapError::kNoOffset,
+                                "cannot read: it is a directory");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot read '" + path + "'");
+    if (!in)
+        throw pbrt::VismapError(path, pbrt::VismapError::kNoOffset,
+                                std::string("cannot open: ") + std::strerror(errno));
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();

@@ -7,11 +7,17 @@ namespace pbrt {
 
 namespace {
 std::atomic<bool> gInterrupted{false};
+std::atomic<int> gSections{0};
 
 extern "C" void onInterrupt(int signal) {
-    gInterrupted.store(true);
-    // The next one of this signal takes its default action: a user can always force a stop.
+    // The next one of this signal (or this one, outside a section) takes its default action:
+    // a user can always force a stop.
     std::signal(signal, SIG_DFL);
+    if (gSections.load() > 0) {
+        gInterrupted.store(true);
+    } else {
+        std::raise(signal);
+    }
 }
 }  // namespace
 
@@ -30,6 +36,14 @@ void requestInterrupt() {
 
 void clearInterrupt() {
     gInterrupted.store(false);
+}
+
+InterruptibleSection::InterruptibleSection() {
+    ++gSections;
+}
+
+InterruptibleSection::~InterruptibleSection() {
+    --gSections;
 }
 
 }  // namespace pbrt

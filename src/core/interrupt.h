@@ -1,7 +1,9 @@
-// Stopping a long run cleanly. The first SIGINT (Ctrl-C) or SIGTERM asks the run to stop: the
-// sequence renderer starts no new frame, the frames in flight finish and are written, and pbrt
-// exits with status 130 saying how to resume (--resume). A second signal ends the process at
-// once (the signal's default action); files are written atomically, so none is left partial.
+// Stopping a long run cleanly. While a sequence renders its frames (an InterruptibleSection),
+// the first SIGINT (Ctrl-C) or SIGTERM asks the run to stop: no new frame starts, the frames in
+// flight finish and are written, and pbrt exits with status 130 saying how to resume
+// (--resume). A second signal, or any signal outside such a section (parsing, loading, a
+// still image), takes the signal's default action at once; files are written atomically, so
+// none is left partial either way.
 #pragma once
 
 namespace pbrt {
@@ -10,9 +12,18 @@ namespace pbrt {
 void installInterruptHandler();
 // Whether a stop was asked for.
 bool interruptRequested();
-// Asks for a stop (what the handler does; for tests).
+// Asks for a stop (what the handler does inside a section; for tests).
 void requestInterrupt();
 // Forgets a request (for tests running several jobs in one process).
 void clearInterrupt();
+
+// Signals are deferred (turned into a stop request) only while one of these is alive.
+class InterruptibleSection {
+  public:
+    InterruptibleSection();
+    ~InterruptibleSection();
+    InterruptibleSection(const InterruptibleSection&) = delete;
+    InterruptibleSection& operator=(const InterruptibleSection&) = delete;
+};
 
 }  // namespace pbrt

@@ -46,10 +46,17 @@ std::string printable(char c) {
     return buf;
 }
 
+// The start of a token as it should appear in a message: control characters escaped (a NUL
+// would end the message where it is printed, a carriage return would overwrite it).
 std::string shortened(std::string_view s) {
     constexpr size_t kMax = 40;
-    if (s.size() <= kMax) return std::string(s);
-    return std::string(s.substr(0, kMax)) + "...";
+    std::string out;
+    for (size_t i = 0; i < s.size() && i < kMax; ++i) {
+        const unsigned char u = static_cast<unsigned char>(s[i]);
+        out += u < 0x20 || u == 0x7f ? printable(s[i]) : std::string(1, s[i]);
+    }
+    if (s.size() > kMax) out += "...";
+    return out;
 }
 
 }  // namespace

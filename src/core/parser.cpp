@@ -140,6 +140,8 @@ std::string closestDirective(std::string_view name) {
     return close.empty() ? std::string() : close[0];
 }
 
+constexpr size_t kMaxParamsPerDirective = 1024;
+
 bool isIntegral(double v) {
     return std::isfinite(v) && std::floor(v) == v && v >= -2147483648.0 && v <= 2147483647.0;
 }
@@ -449,8 +451,15 @@ struct SceneParser::Impl {
 
     ParamSet readParams() {
         ParamSet params;
+        size_t count = 0;
         while (peek().kind == TokenKind::String) {
             Token decl = next();
+            // Adding a parameter looks for one of the same name: bounded, so that a directive
+            // with 200000 parameters is an error rather than minutes of comparisons.
+            if (++count > kMaxParamsPerDirective)
+                throwSceneError(decl.location, "more than " +
+                                                   std::to_string(kMaxParamsPerDirective) +
+                                                   " parameters in one directive");
             params.add(readParam(decl));
         }
         return params;

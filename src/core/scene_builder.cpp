@@ -1,6 +1,7 @@
 #include "core/scene_builder.h"
 
 #include <cmath>
+#include <cstdint>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -11,6 +12,25 @@ namespace {
 
 bool allFinite(const Vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// Bounds on what a small file can make the builder hold. Every open block saves a copy of the
+// graphics state, Attribute defaults included, and every shape, light, material, texture and
+// medium gets a copy of its defaults: 100 MB of AttributeBegin, or a 2 MB default saved by
+// 10000 blocks or shapes, would otherwise take tens of gigabytes.
+constexpr size_t kMaxBlockDepth = 100000;
+constexpr uint64_t kMaxDefaultsBytes = uint64_t(64) << 10;        // per Attribute target
+constexpr uint64_t kMaxSavedDefaultsBytes = uint64_t(256) << 20;  // depth x defaults
+
+// About the memory a parameter set takes.
+uint64_t approximateBytes(const ParamSet& set) {
+    uint64_t bytes = 0;
+    for (const Param& p : set.params()) {
+        bytes += sizeof(Param) + p.name.size() + p.typeName.size() +
+                 sizeof(double) * p.numbers.size() + p.bools.size() / 8;
+        for (const std::string& s : p.strings) bytes += sizeof(std::string) + s.size();
+    }
+    return bytes;
 }
 
 }  // namespace
@@ -78,6 +98,24 @@ void SceneBuilder::requireWorldBlock(const char* directive, const SourceLocation
 }
 
 void SceneBuilder::pushBlock(BlockKind kind, const SourceLocation& loc) {
+    if (blocks_.size() >= kMaxBlockDepth)
+        throwSceneError(loc, std::string(beginName(kind)) + " nested deeper than " +
+                                 std::to_string(kMaxBlockDepth) + " blocks");
+    if (kind != BlockKind::Transform) {
+        const AttributeState& a = attributes_;
+        const uint64_t saved =
+            approximateBytes(a.shapeDefaults) + approximateBytes(a.lightDefaults) +
+            approximateBytes(a.materialDefaults) + approximateBytes(a.mediumDefaults) +
+            approximateBytes(a.textureDefaults);
+        // Checked against the depth: the copies the stack holds stay within a small multiple
+        // of the bound.
+        if (saved > 0 && (blocks_.size() + 1) > kMaxSavedDefaultsBytes / saved)
+            throwSceneError(loc, std::string(beginName(kind)) + ": " +
+                                     std::to_string(blocks_.size() + 1) +
+                                     " nested blocks, each saving the " + std::to_string(saved) +
+                                     " bytes of the Attribute defaults, would hold more than " +
+                                     std::to_string(kMaxSavedDefaultsBytes >> 20) + " MiB");
+    }
     Block b;
     b.kind = kind;
     b.location = loc;
@@ -356,6 +394,12 @@ void SceneBuilder::attribute(const StringArg& target, ParamSet params, const Sou
                                              "\" (expected shape, light, material, medium or "
                                              "texture)");
     for (const Param& p : params.params()) defaults->add(p);
+    if (approximateBytes(*defaults) > kMaxDefaultsBytes)
+        throwSceneError(target.location,
+                        "Attribute \"" + target.text + "\": the defaults hold more than " +
+                            std::to_string(kMaxDefaultsBytes >> 10) + " KiB of values (every " +
+                            target.text +
+                            " gets a copy); give large values to the directives themselves");
 }
 
 void SceneBuilder::shape(const std::string& type, ParamSet params, const SourceLocation& loc,

@@ -167,6 +167,8 @@ class SequenceRenderer final : public Renderer {
             static_cast<int64_t>(frames.size()), "Frames",
             job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
         std::vector<std::vector<std::string>> written(frames.size());
+        // From here a Ctrl-C lets the frames in flight finish (core/interrupt.h).
+        InterruptibleSection interruptible;
         const bool parallelFrames = job.integrator.providesParallelFrames();
         if (parallelFrames) {
             std::atomic<int64_t> notStarted{0};

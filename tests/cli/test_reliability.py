@@ -120,6 +120,22 @@ class Reliability(unittest.TestCase):
         self.assertIn("resumed: %d frame(s) were already complete" % len(done), r.stdout)
         self.assertSameAsReference(d)
 
+    def test_sigterm_while_loading_ends_the_process_at_once(self):
+        # Signals are deferred only while frames render: a scene that never finishes loading
+        # (here a FIFO nobody writes to) must not make SIGTERM (timeout(1), a scheduler) or
+        # Ctrl-C ineffective.
+        d = self.fresh("loading")
+        fifo = os.path.join(d, "scene.pbrt")
+        os.mkfifo(fifo)
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            p = subprocess.Popen([PBRT, "--quiet", fifo], cwd=d, stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE)
+            time.sleep(0.3)
+            self.assertIsNone(p.poll())
+            p.send_signal(sig)
+            p.communicate(timeout=10)
+            self.assertEqual(p.returncode, -sig)
+
     def test_resume_rerenders_corrupt_truncated_and_foreign_files(self):
         d = self.fresh("damaged")
         for f in maps(self.reference):
