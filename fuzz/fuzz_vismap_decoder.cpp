@@ -64,9 +64,9 @@ void decodeFile(const std::string& bytes) {
     if (texels * info.header.faceCount > kMaxDecodedTexels) {
         for (size_t f = 0; f < info.faceOffsets.size(); ++f) {
             try {
-                pbrt::rleValidate(reinterpret_cast<const uint8_t*>(bytes.data()) +
-                                      info.faceOffsets[f],
-                                  info.faceBytes[f], texels);
+                pbrt::rleValidate(
+                    reinterpret_cast<const uint8_t*>(bytes.data()) + info.faceOffsets[f],
+                    info.faceBytes[f], texels);
             } catch (const pbrt::RleError&) {
                 return;
             }
@@ -99,7 +99,8 @@ void decodeFile(const std::string& bytes) {
 std::string withValidFraming(std::string bytes) {
     if (bytes.size() < kOffFileSize + 8 + 4) return bytes;
     const uint64_t size = bytes.size();
-    for (int i = 0; i < 8; ++i) bytes[kOffFileSize + i] = static_cast<char>((size >> (8 * i)) & 0xFF);
+    for (int i = 0; i < 8; ++i)
+        bytes[kOffFileSize + i] = static_cast<char>((size >> (8 * i)) & 0xFF);
     const size_t crcAt = bytes.size() - 4;
     const uint32_t crc = pbrt::crc32Ieee(bytes.data(), crcAt);
     for (int i = 0; i < 4; ++i) bytes[crcAt + i] = static_cast<char>((crc >> (8 * i)) & 0xFF);
@@ -156,7 +157,7 @@ void writeSeeds(const std::string& dir) {
         VismapFrameType type;
         uint32_t w, h;
     };
-    const Kind kinds[] = {{VismapFrameType::Image, 1, 1},  {VismapFrameType::Image, 7, 3},
+    const Kind kinds[] = {{VismapFrameType::Image, 1, 1},   {VismapFrameType::Image, 7, 3},
                           {VismapFrameType::Image, 64, 32}, {VismapFrameType::Local, 2, 2},
                           {VismapFrameType::Local, 8, 8},   {VismapFrameType::Local, 32, 32},
                           {VismapFrameType::Global, 1, 1},  {VismapFrameType::Global, 4, 4},

@@ -8,7 +8,17 @@
 #include <string>
 #include <vector>
 
+#include <glm/mat4x4.hpp>
+
+namespace pbrt {
+struct Geometry;
+}
+
 namespace pbrt::bench {
+
+// The sequence renderer's frames (camera-to-world) for the first `count` usable vertices of
+// shape 0 (core/vertex_frames.h); defined in pbrt_bench.cpp.
+std::vector<glm::dmat4> vertexFrames(const Geometry& geometry, int64_t count);
 
 class Timer {
   public:

@@ -290,20 +290,6 @@ int64_t closestHitLoop(const BareEmbree& embree, const std::vector<Mat4>& frames
     return blocked;
 }
 
-// The sequence renderer's frames for the first `count` usable vertices of shape 0.
-std::vector<Mat4> vertexFrames(const Geometry& geometry, int64_t count) {
-    std::vector<VertexPlacement> placements =
-        vertexPlacements(geometry, 0, VertexFrameOptions{}, SourceLocation{});
-    std::vector<Mat4> frames;
-    for (int64_t i = 0; i < count && i < static_cast<int64_t>(placements.size()); ++i) {
-        const VertexPlacement& p = placements[i];
-        if (p.skip) continue;
-        std::optional<HemicubeFrame> f = HemicubeFrame::fromView(p.position, p.view, p.up);
-        if (f) frames.push_back(f->frameToWorld());
-    }
-    return frames;
-}
-
 int software(const Args& args) {
     const std::string geometryFile = std::filesystem::absolute(args.positional(0)).string();
     const int resolution = static_cast<int>(args.integer("--resolution", 32));
@@ -498,6 +484,20 @@ int decode(const Args& args) {
 }
 
 }  // namespace
+
+// The sequence renderer's frames for the first `count` usable vertices of shape 0.
+std::vector<Mat4> vertexFrames(const Geometry& geometry, int64_t count) {
+    std::vector<VertexPlacement> placements =
+        vertexPlacements(geometry, 0, VertexFrameOptions{}, SourceLocation{});
+    std::vector<Mat4> frames;
+    for (int64_t i = 0; i < count && i < static_cast<int64_t>(placements.size()); ++i) {
+        const VertexPlacement& p = placements[i];
+        if (p.skip) continue;
+        std::optional<HemicubeFrame> f = HemicubeFrame::fromView(p.position, p.view, p.up);
+        if (f) frames.push_back(f->frameToWorld());
+    }
+    return frames;
+}
 
 int gl(const Args& args);  // pbrt_bench_gl.cpp
 

@@ -18,7 +18,6 @@
 #include "core/hemicube.h"
 #include "core/loader.h"
 #include "core/parser.h"
-#include "core/vertex_frames.h"
 #include "gl/gl_context.h"
 #include "gl/gl_hemicube.h"
 
@@ -71,14 +70,7 @@ int gl(const Args& args) {
         "bench-gl.pbrt", diagnostics);
     LoadedScene loaded = loadScene(description, registry, diagnostics);
     const Geometry& geometry = loaded.scene->geometry();
-    std::vector<Mat4> frames;
-    for (const VertexPlacement& p :
-         vertexPlacements(geometry, 0, VertexFrameOptions{}, SourceLocation{})) {
-        if (static_cast<int64_t>(frames.size()) >= frameCount) break;
-        if (p.skip) continue;
-        std::optional<HemicubeFrame> f = HemicubeFrame::fromView(p.position, p.view, p.up);
-        if (f) frames.push_back(f->frameToWorld());
-    }
+    const std::vector<Mat4> frames = vertexFrames(geometry, frameCount);
     if (frames.empty()) throw std::runtime_error("gl: no frames");
 
     std::string report;

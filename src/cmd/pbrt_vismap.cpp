@@ -69,18 +69,6 @@ struct Usage : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-const char* frameTypeName(VismapFrameType t) {
-    switch (t) {
-        case VismapFrameType::Image:
-            return "image";
-        case VismapFrameType::Local:
-            return "local";
-        case VismapFrameType::Global:
-            return "global";
-    }
-    return "?";
-}
-
 std::string vec(const glm::dvec3& v) {
     char buf[128];
     std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", v.x, v.y, v.z);
@@ -107,11 +95,11 @@ int info(const std::vector<std::string>& files) {
     for (const std::string& f : files) {
         pbrt::VismapFileInfo i = pbrt::inspectVismap(readBytes(f), f);
         const pbrt::VismapHeader& h = i.header;
-        std::cout << f << ":\n  version " << h.version << ", frame " << frameTypeName(h.frameType)
-                  << ", " << h.width << "x" << h.height << " x " << h.faceCount << " face(s), "
-                  << i.fileBytes << " bytes\n  frame index " << h.frameIndex << "\n  position "
-                  << vec(h.position) << "\n  view " << vec(h.view) << "\n  up " << vec(h.up)
-                  << "\n";
+        std::cout << f << ":\n  version " << h.version << ", frame "
+                  << vismapFrameTypeName(h.frameType) << ", " << h.width << "x" << h.height << " x "
+                  << h.faceCount << " face(s), " << i.fileBytes << " bytes\n  frame index "
+                  << h.frameIndex << "\n  position " << vec(h.position) << "\n  view "
+                  << vec(h.view) << "\n  up " << vec(h.up) << "\n";
         for (size_t k = 0; k < i.faceBytes.size(); ++k)
             std::cout << "  face " << pbrt::vismapFaceName(h.frameType, static_cast<int>(k)) << ": "
                       << i.faceBytes[k] << " bytes at offset " << i.faceOffsets[k] << "\n";
@@ -183,7 +171,7 @@ int stats(const std::vector<std::string>& files, bool json) {
         char buf[64];
         if (json) {
             std::cout << "{\"file\": " << pbrt::jsonQuote(f) << ", \"frame_type\": \""
-                      << frameTypeName(m.header.frameType) << "\", \"resolution\": ["
+                      << vismapFrameTypeName(m.header.frameType) << "\", \"resolution\": ["
                       << m.header.width << ", " << m.header.height
                       << "], \"faces\": " << m.header.faceCount
                       << ", \"frame_index\": " << m.header.frameIndex;
@@ -195,9 +183,9 @@ int stats(const std::vector<std::string>& files, bool json) {
                       << ", \"view\": " << vec(m.header.view) << "}\n";
         } else {
             std::snprintf(buf, sizeof buf, "%.6f %.6f", v.visible, v.cosineWeighted);
-            std::cout << f << ": " << frameTypeName(m.header.frameType) << " " << m.header.width
-                      << "x" << m.header.height << ", visible fraction / cosine-weighted: " << buf
-                      << "\n";
+            std::cout << f << ": " << vismapFrameTypeName(m.header.frameType) << " "
+                      << m.header.width << "x" << m.header.height
+                      << ", visible fraction / cosine-weighted: " << buf << "\n";
         }
     }
     return 0;

@@ -99,18 +99,6 @@ std::string hex32(uint32_t v) {
     return os.str();
 }
 
-std::string frameTypeName(VismapFrameType t) {
-    switch (t) {
-        case VismapFrameType::Image:
-            return "image";
-        case VismapFrameType::Local:
-            return "local";
-        case VismapFrameType::Global:
-            return "global";
-    }
-    return "frame type " + std::to_string(static_cast<int>(t));
-}
-
 std::array<uint32_t, 256> makeCrcTable() {
     std::array<uint32_t, 256> table{};
     for (uint32_t n = 0; n < 256; ++n) {
@@ -158,8 +146,9 @@ void checkHeader(const VismapHeader& h, const std::string& name, bool inFile) {
                             " texels per face exceed the limit of 16384 x 16384");
     if (h.frameType != VismapFrameType::Image) {
         if (h.width != h.height)
-            fail(kOffHeight, "a " + frameTypeName(h.frameType) + " frame has square faces, not " +
-                                 std::to_string(h.width) + " x " + std::to_string(h.height));
+            fail(kOffHeight, "a " + vismapFrameTypeName(h.frameType) +
+                                 " frame has square faces, not " + std::to_string(h.width) + " x " +
+                                 std::to_string(h.height));
         if (h.frameType == VismapFrameType::Local && h.width % 2 != 0)
             fail(kOffWidth,
                  "a local hemicube needs an even resolution (the horizon falls on a "
@@ -168,7 +157,7 @@ void checkHeader(const VismapHeader& h, const std::string& name, bool inFile) {
     }
     const uint32_t faces = vismapFaceCount(h.frameType);
     if (h.faceCount != faces)
-        fail(kOffFaceCount, "a " + frameTypeName(h.frameType) + " frame has " +
+        fail(kOffFaceCount, "a " + vismapFrameTypeName(h.frameType) + " frame has " +
                                 std::to_string(faces) + " face(s), not " +
                                 std::to_string(h.faceCount));
     auto finite = [](const glm::dvec3& v) {
@@ -262,6 +251,18 @@ std::string encodeImpl(const Vismap& map, const std::string& name) {
 }  // namespace
 
 // ---- Public API -------------------------------------------------------------------------------
+
+std::string vismapFrameTypeName(VismapFrameType t) {
+    switch (t) {
+        case VismapFrameType::Image:
+            return "image";
+        case VismapFrameType::Local:
+            return "local";
+        case VismapFrameType::Global:
+            return "global";
+    }
+    return "frame type " + std::to_string(static_cast<int>(t));
+}
 
 VismapError::VismapError(const std::string& name, uint64_t offset, const std::string& reason)
     : std::runtime_error(
@@ -384,13 +385,14 @@ VismapFileInfo inspectVismap(const std::string& bytes, const std::string& name) 
     const uint8_t layout = p[kOffLayout];
     if (layout != static_cast<uint8_t>(vismapLayout(h.frameType)))
         fail(kOffLayout, "layout " + std::to_string(layout) + " does not match a " +
-                             frameTypeName(h.frameType) + " frame (0 = image, 1 = cube faces)");
+                             vismapFrameTypeName(h.frameType) +
+                             " frame (0 = image, 1 = cube faces)");
     const uint8_t order = p[kOffFaceOrder];
     const uint8_t expectedOrder =
         h.frameType == VismapFrameType::Image ? kFaceOrderNone : kFaceOrderOpenGL;
     if (order != expectedOrder)
         fail(kOffFaceOrder, "face order code " + std::to_string(order) + " does not match a " +
-                                frameTypeName(h.frameType) +
+                                vismapFrameTypeName(h.frameType) +
                                 " frame (0 = single image, 1 = +X -X +Y -Y +Z -Z)");
 
     size_t pos = kHeaderBytes;

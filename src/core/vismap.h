@@ -76,6 +76,8 @@ constexpr uint32_t kVismapReservedFlagsMask = 0x0000FFFFu;
 // 3 = -Y, 4 = +Z, 5 = -Z. Local frames store faces 0-4.
 // "+X", "-X", ..., or "image" for an Image frame.
 const char* vismapFaceName(VismapFrameType type, int face);
+// "image", "local", "global" (as pbrt-vismap prints them), or "frame type N".
+std::string vismapFrameTypeName(VismapFrameType type);
 
 struct VismapHeader {
     uint32_t version = kVismapVersion;
