@@ -15,7 +15,7 @@ endif()
 include(GNUInstallDirs)
 
 # The plugin ABI: bump when an interface in src/core/plugin.h changes incompatibly.
-set(PBRT_PLUGIN_ABI 2)
+set(PBRT_PLUGIN_ABI 3)
 set(PBRT_PLUGIN_SUBDIR "pbrt/plugins")
 
 # Build tree mirrors the install tree (bin/, lib/, lib/pbrt/plugins/) so that pbrt finds its
@@ -42,6 +42,7 @@ find_package(PNG REQUIRED)
 include(cmake/PbrtPlugin.cmake)
 
 add_subdirectory(src/core)
+add_subdirectory(src/shading)
 add_subdirectory(src/plugins)
 add_subdirectory(src/renderers)
 add_subdirectory(src/cmd)

@@ -1,7 +1,9 @@
 // pbrt: renders pbrt scene files with dynamically loaded plugins.
 //
 // Exit status: 0 success, 1 scene (or output) error, 2 usage error.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -42,6 +44,10 @@ options:
   --stats FILE        write what the run did as JSON (plugins, rays, texels, files, ...)
   --frames A:B        render only frames A <= i < B of a sequence (A: or :B leave one open)
   --resume            skip the frames whose files an earlier run left complete and valid
+  --spp N             samples per pixel, replacing the scene's (pixelsamples; stratified:
+                      xsamples = ysamples = sqrt(N) rounded)
+  --resolution WxH    image size, replacing the film's xresolution and yresolution
+  --outfile FILE      the film's output file, replacing its filename
 
 Ctrl-C (SIGINT) or SIGTERM stops a sequence after the frames in flight (exit status 130);
 rerun with --resume to render the rest. A second Ctrl-C stops at once.
@@ -56,7 +62,62 @@ struct Options {
     std::string describe, statsFile;
     int threads = 0;
     int64_t frameBegin = -1, frameEnd = -1;
+    int spp = 0, xResolution = 0, yResolution = 0;
+    std::string outfile;
 };
+
+int wholeNumber(const std::string& text, const char* flag, long low, long high) {
+    char* end = nullptr;
+    long n = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != 0 || n < low || n > high)
+        throw pbrt::UsageError(std::string(flag) + " needs a whole number from " +
+                               std::to_string(low) + " to " + std::to_string(high) + ", not '" +
+                               text + "'");
+    return static_cast<int>(n);
+}
+
+pbrt::Param integerParam(const std::string& name, int value) {
+    pbrt::Param p;
+    p.type = pbrt::ParamType::Integer;
+    p.typeName = "integer";
+    p.name = name;
+    p.numbers = {static_cast<double>(value)};
+    return p;
+}
+
+// The command line's --spp, --resolution and --outfile, written over the scene's parameters.
+void applyOverrides(const Options& o, pbrt::SceneDescription& d) {
+    // A scene that names no film or sampler gets the defaults, which the options then change.
+    auto name = [](pbrt::PluginSpec& spec, pbrt::PluginCategory category) {
+        if (spec.given()) return;
+        spec.name = pbrt::defaultPluginName(category);
+        spec.directive = pbrt::categoryDirective(category);
+    };
+    if (o.spp > 0) name(d.sampler, pbrt::PluginCategory::Sampler);
+    if (o.xResolution > 0 || !o.outfile.empty()) name(d.film, pbrt::PluginCategory::Film);
+    if (o.spp > 0) {
+        const bool stratified = !d.sampler.given() || d.sampler.name == "stratified";
+        if (stratified) {
+            const int side = std::max(1, static_cast<int>(std::lround(std::sqrt(o.spp))));
+            d.sampler.params.add(integerParam("xsamples", side));
+            d.sampler.params.add(integerParam("ysamples", side));
+        } else {
+            d.sampler.params.add(integerParam("pixelsamples", o.spp));
+        }
+    }
+    if (o.xResolution > 0) {
+        d.film.params.add(integerParam("xresolution", o.xResolution));
+        d.film.params.add(integerParam("yresolution", o.yResolution));
+    }
+    if (!o.outfile.empty()) {
+        pbrt::Param p;
+        p.type = pbrt::ParamType::String;
+        p.typeName = "string";
+        p.name = "filename";
+        p.strings = {o.outfile};
+        d.film.params.add(p);
+    }
+}
 
 // "A:B", "A:" or ":B" (half-open, 0-based).
 void parseFrameRange(const std::string& text, Options& o) {
@@ -109,6 +170,18 @@ Options parseArguments(int argc, char** argv) {
             o.resume = true;
         } else if (a == "--frames") {
             parseFrameRange(value(i, "--frames"), o);
+        } else if (a == "--spp") {
+            o.spp = wholeNumber(value(i, "--spp"), "--spp", 1, 1 << 20);
+        } else if (a == "--resolution") {
+            const std::string v = value(i, "--resolution");
+            const size_t x = v.find('x');
+            if (x == std::string::npos)
+                throw pbrt::UsageError("--resolution needs WxH (for example 320x240), not '" + v +
+                                       "'");
+            o.xResolution = wholeNumber(v.substr(0, x), "--resolution", 1, 65536);
+            o.yResolution = wholeNumber(v.substr(x + 1), "--resolution", 1, 65536);
+        } else if (a == "--outfile") {
+            o.outfile = value(i, "--outfile");
         } else if (a == "--stats") {
             o.statsFile = value(i, "--stats");
         } else if (a == "--threads" || a == "--nthreads") {
@@ -195,6 +268,7 @@ int main(int argc, char** argv) {
     try {
         pbrt::SceneDescription description = pbrt::parseSceneFiles(options.scenes, diagnostics);
         for (const std::string& f : description.filesRead) pbrt::Stats::instance().addFileRead(f);
+        applyOverrides(options, description);
         pbrt::LoadedScene loaded = pbrt::loadScene(description, registry, diagnostics);
         if (options.check) {
             if (!options.quiet) {

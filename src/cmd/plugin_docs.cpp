@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include "core/filter.h"
+
 namespace pbrt {
 
 namespace {
@@ -11,12 +13,28 @@ std::string joined(const std::vector<std::string>& items) {
     for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
     return out;
 }
+
+// The directive that names it: the pixel filter tables are film-category tables named by
+// PixelFilter.
+std::string directiveOf(const PluginInfo& info) {
+    return info.noun == "pixel filter" ? "PixelFilter" : categoryDirective(info.category);
+}
+
+void parameterTable(std::ostringstream& out, const PluginInfo& p) {
+    if (p.params.empty()) return;
+    out << "\n| parameter | default | meaning |\n|---|---|---|\n";
+    for (const ParamSpec& s : p.params)
+        out << "| `" << s.type << " " << s.name << "` | "
+            << (s.required               ? "required"
+                : s.defaultValue.empty() ? "—"
+                                         : s.defaultValue)
+            << " | " << s.description << " |\n";
+}
 }  // namespace
 
 std::string describePlugin(const PluginInfo& info) {
     std::ostringstream out;
-    out << categoryDirective(info.category) << " \"" << info.name << "\"\n  " << info.summary
-        << "\n";
+    out << directiveOf(info) << " \"" << info.name << "\"\n  " << info.summary << "\n";
     if (!info.details.empty()) out << "\n  " << info.details << "\n";
     if (info.params.empty()) {
         out << "\n  (no parameters)\n";
@@ -68,20 +86,26 @@ std::string pluginReferenceMarkdown(const std::vector<const PluginInfo*>& plugin
             out << "\n### `" << p->name << "`\n\n" << p->summary << "\n";
             if (!p->details.empty()) out << "\n" << p->details << "\n";
             out << "\n```\n" << categoryDirective(c) << " \"" << p->name << "\"\n```\n";
-            if (!p->params.empty()) {
-                out << "\n| parameter | default | meaning |\n|---|---|---|\n";
-                for (const ParamSpec& s : p->params)
-                    out << "| `" << s.type << " " << s.name << "` | "
-                        << (s.required               ? "required"
-                            : s.defaultValue.empty() ? "—"
-                                                     : s.defaultValue)
-                        << " | " << s.description << " |\n";
-            }
+            parameterTable(out, *p);
             if (!p->provides.empty()) out << "\nProvides: " << joined(p->provides) << ".\n";
             for (const Requirement& r : p->requirements)
                 out << "\nRequires a " << categoryNoun(r.category) << " providing `" << r.capability
                     << "` (" << r.advice << ").\n";
         }
+    }
+    out << "\n## Pixel filters\n\n"
+        << "`PixelFilter` chooses how films `image` and `rgb` weigh each sample: a sample counts "
+           "towards every pixel whose centre lies within the filter's radius, with the filter's "
+           "weight, and a pixel is its weighted sum over the sum of its weights. Without a "
+           "`PixelFilter` a pixel is the average of its own samples (the box of radius 0.5). "
+           "pbrt-v2/v3 write the radius as `xwidth`/`ywidth`, pbrt-v4 as `xradius`/`yradius`; "
+           "both are accepted. An unknown filter name draws a warning and the gaussian. The "
+           "other films ignore the filter. Filters are part of the core, not modules.\n";
+    for (const PluginInfo* p : pixelFilterTables()) {
+        out << "\n### `" << p->name << "`\n\n" << p->summary << "\n";
+        if (!p->details.empty()) out << "\n" << p->details << "\n";
+        out << "\n```\nPixelFilter \"" << p->name << "\"\n```\n";
+        parameterTable(out, *p);
     }
     return out.str();
 }

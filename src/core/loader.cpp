@@ -18,39 +18,30 @@ struct StandIn {
     const char* standIn;
 };
 constexpr StandIn kStandIns[] = {
-    {PluginCategory::Sampler, "lowdiscrepancy", "random"},
-    {PluginCategory::Sampler, "halton", "random"},
-    {PluginCategory::Sampler, "sobol", "random"},
-    {PluginCategory::Sampler, "zsobol", "random"},
-    {PluginCategory::Sampler, "paddedsobol", "random"},
-    {PluginCategory::Sampler, "pmj02bn", "random"},
-    {PluginCategory::Sampler, "bestcandidate", "random"},
+    {PluginCategory::Sampler, "paddedsobol", "lowdiscrepancy"},
+    {PluginCategory::Sampler, "pmj02bn", "lowdiscrepancy"},
+    {PluginCategory::Sampler, "bestcandidate", "lowdiscrepancy"},
+    {PluginCategory::Sampler, "02sequence", "lowdiscrepancy"},
+    {PluginCategory::Sampler, "maxmindist", "lowdiscrepancy"},
     {PluginCategory::Sampler, "adaptive", "random"},
-    {PluginCategory::Sampler, "02sequence", "random"},
-    {PluginCategory::Sampler, "maxmindist", "random"},
     {PluginCategory::Sampler, "independent", "random"},
-    {PluginCategory::Integrator, "directlighting", "visibility"},
-    {PluginCategory::Integrator, "path", "visibility"},
-    {PluginCategory::Integrator, "volpath", "visibility"},
-    {PluginCategory::Integrator, "bdpt", "visibility"},
-    {PluginCategory::Integrator, "mlt", "visibility"},
-    {PluginCategory::Integrator, "sppm", "visibility"},
-    {PluginCategory::Integrator, "photonmap", "visibility"},
-    {PluginCategory::Integrator, "exphotonmap", "visibility"},
-    {PluginCategory::Integrator, "irradiancecache", "visibility"},
-    {PluginCategory::Integrator, "igi", "visibility"},
-    {PluginCategory::Integrator, "whitted", "visibility"},
-    {PluginCategory::Integrator, "ambientocclusion", "visibility"},
-    {PluginCategory::Integrator, "diffuseprt", "visibility"},
-    {PluginCategory::Integrator, "glossyprt", "visibility"},
-    {PluginCategory::Integrator, "useprobes", "visibility"},
-    {PluginCategory::Integrator, "dipolesubsurface", "visibility"},
-    {PluginCategory::Integrator, "simplepath", "visibility"},
-    {PluginCategory::Integrator, "simplevolpath", "visibility"},
-    {PluginCategory::Integrator, "lightpath", "visibility"},
-    {PluginCategory::Integrator, "randomwalk", "visibility"},
-    {PluginCategory::Integrator, "aov", "visibility"},
-    {PluginCategory::Film, "rgb", "image"},
+    {PluginCategory::Integrator, "volpath", "path"},
+    {PluginCategory::Integrator, "bdpt", "path"},
+    {PluginCategory::Integrator, "mlt", "path"},
+    {PluginCategory::Integrator, "sppm", "path"},
+    {PluginCategory::Integrator, "photonmap", "directlighting"},
+    {PluginCategory::Integrator, "exphotonmap", "directlighting"},
+    {PluginCategory::Integrator, "irradiancecache", "directlighting"},
+    {PluginCategory::Integrator, "igi", "directlighting"},
+    {PluginCategory::Integrator, "diffuseprt", "directlighting"},
+    {PluginCategory::Integrator, "glossyprt", "directlighting"},
+    {PluginCategory::Integrator, "useprobes", "directlighting"},
+    {PluginCategory::Integrator, "dipolesubsurface", "directlighting"},
+    {PluginCategory::Integrator, "simplepath", "path"},
+    {PluginCategory::Integrator, "simplevolpath", "path"},
+    {PluginCategory::Integrator, "lightpath", "path"},
+    {PluginCategory::Integrator, "randomwalk", "path"},
+    {PluginCategory::Integrator, "aov", "directlighting"},
     {PluginCategory::Film, "gbuffer", "image"},
     {PluginCategory::Film, "spectral", "image"},
     {PluginCategory::Accelerator, "bvh", "embree"},
@@ -98,6 +89,11 @@ ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category, Plugi
     r.spec = spec.given() ? &spec : nullptr;
     r.writtenName = spec.name;
     r.name = spec.given() ? spec.name : defaultPluginName(category);
+    // pbrt-v2 renders a scene without an integrator by direct lighting; with no light to shade
+    // by, the visibility integrator (this renderer's own default) is the useful picture.
+    if (!spec.given() && category == PluginCategory::Integrator &&
+        (!d.lights.empty() || !d.areaLights.empty()))
+        r.name = "directlighting";
     SourceLocation where = spec.given() ? spec.location : SourceLocation{};
     try {
         std::string path = registry.findModule(category, r.name);
@@ -118,6 +114,16 @@ ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category, Plugi
                                        categoryDirective(other) + " directive (" +
                                        categoryDirective(other) + " \"" + r.name + "\")");
                     }
+                }
+                // Any other integrator name renders by direct lighting (old scenes name many
+                // integrators); a close name is suggested.
+                if (category == PluginCategory::Integrator) {
+                    std::string message = "unknown surface integrator '" + r.name + "'";
+                    std::vector<std::string> close =
+                        closestNames(r.name, registry.namesIn(category));
+                    if (!close.empty()) message += " (did you mean " + quotedList(close) + "?)";
+                    diag.warning(where, message + "; using 'directlighting' in its place");
+                    r.name = "directlighting";
                 }
             }
         }
@@ -169,10 +175,22 @@ void warnDescriptions(const SceneDescription& d, const ResolvedPlugin& integrato
         diag.warning(d.volumeIntegrator.location,
                      "volume integrator '" + d.volumeIntegrator.name +
                          "' is kept as a description: volumes are not simulated");
-    if (d.pixelFilter.given() && d.pixelFilter.name != "box")
-        diag.warning(d.pixelFilter.location, "pixel filter '" + d.pixelFilter.name +
-                                                 "' is kept as a description; films here "
-                                                 "use a box filter of one pixel");
+}
+
+// ActiveTransform is parsed and kept (ShapeDesc::objectToWorldEnd); rendering uses the start
+// transform. Said once, at the first thing that moves.
+void warnMotion(const SceneDescription& d, Diagnostics& diag) {
+    const SourceLocation* where = nullptr;
+    if (d.camera.cameraToWorldEnd != d.camera.cameraToWorld) where = &d.camera.location;
+    for (const ShapeDesc& s : d.shapes)
+        if (!where && s.objectToWorldEnd != s.objectToWorld) where = &s.location;
+    for (const auto& object : d.objects)
+        for (const ShapeDesc& s : object.second)
+            if (!where && s.objectToWorldEnd != s.objectToWorld) where = &s.location;
+    if (where)
+        diag.warning(*where,
+                     "motion (ActiveTransform / TransformTimes) is not simulated: no motion "
+                     "blur; everything is rendered at its start transform");
 }
 
 void warnUnusedShapeParameters(const SceneDescription& d, Diagnostics& diag) {
@@ -234,7 +252,7 @@ void checkParameters(const ParamSet& params, const PluginInfo& info,
         const ParamSpec* s = info.findParam(p.name);
         if (!s) {
             std::string message = "parameter '" + p.declaration() + "' is not used by " +
-                                  categoryNoun(info.category) + " '" + info.name + "'";
+                                  info.nounText() + " '" + info.name + "'";
             std::vector<std::string> close = closestNames(p.name, known);
             if (!close.empty()) message += "; did you mean " + quotedList(close) + "?";
             diagnostics.warning(p.location, message);
@@ -242,16 +260,25 @@ void checkParameters(const ParamSet& params, const PluginInfo& info,
             continue;
         }
         std::string written = paramTypeName(p.type);
+        const bool spectral = p.type == ParamType::RGB || p.type == ParamType::XYZ ||
+                              p.type == ParamType::Blackbody || p.type == ParamType::Spectrum;
+        // "float texture" and "spectrum texture" (materials) take a value or a named texture.
         bool compatible = written == s->type || (s->type == "float" && written == "integer") ||
-                          (s->type == "string" && written == "texture");
+                          (s->type == "string" && written == "texture") ||
+                          (s->type == "spectrum" && spectral) ||
+                          (s->type == "spectrum texture" &&
+                           (spectral || written == "texture" || written == "float" ||
+                            written == "integer")) ||
+                          (s->type == "float texture" &&
+                           (written == "float" || written == "integer" || written == "texture"));
         if (!compatible)
             throwSceneError(p.location, "parameter '" + p.declaration() + "' of " +
-                                            categoryNoun(info.category) + " '" + info.name +
+                                            info.nounText() + " '" + info.name +
                                             "' must be '" + s->type + " " + s->name + "'");
     }
     for (const ParamSpec& s : info.params)
         if (s.required && !params.has(s.name))
-            throwSceneError(directive, std::string(categoryNoun(info.category)) + " '" + info.name +
+            throwSceneError(directive, std::string(info.nounText()) + " '" + info.name +
                                            "' needs parameter '" + s.type + " " + s.name + "' (" +
                                            s.description + ")");
 }
@@ -315,6 +342,7 @@ LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry, Diagn
     out.cameraToWorld = d.camera.cameraToWorld;
 
     warnDescriptions(d, integrator, diag);
+    warnMotion(d, diag);
 
     std::vector<std::string> files;
     Geometry geometry = buildGeometry(d, diag, &files);

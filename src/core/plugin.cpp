@@ -72,6 +72,10 @@ const ParamSpec* PluginInfo::findParam(std::string_view paramName) const {
     return nullptr;
 }
 
+const char* PluginInfo::nounText() const {
+    return noun.empty() ? categoryNoun(category) : noun.c_str();
+}
+
 bool PluginInfo::providesCapability(std::string_view capability) const {
     for (const std::string& c : provides)
         if (c == capability) return true;

@@ -69,6 +69,11 @@ struct PluginInfo {
     std::vector<std::string> provides;      // capabilities offered to the other plugins
     std::vector<Requirement> requirements;  // checked by the loader before rendering
     std::string details;                    // optional longer text for the reference page
+    // What messages call it where the category's noun does not fit: the shading tables
+    // (lights, materials, textures, pixel filters) reuse this structure with "light", ...
+    std::string noun;
+
+    const char* nounText() const;  // noun, or categoryNoun(category)
 
     const ParamSpec* findParam(std::string_view name) const;
     bool providesCapability(std::string_view capability) const;
@@ -126,6 +131,15 @@ struct CameraSample {
     float imageX = 0, imageY = 0;  // continuous raster position
     float lensU = 0.5f, lensV = 0.5f;
     float time = 0;  // shutter time in [0,1]; the hemicube sampler stores the face here
+    // Index of this sample among its pixel's samples (0 .. SampleBlock::samplesPerPixel - 1):
+    // with the pixel, what a SampleStream (core/sampling.h) needs for the further dimensions.
+    uint32_t pixelSample = 0;
+};
+
+// How the integrator's further dimensions of a sample are drawn (see SampleStream).
+enum class SampleSequence : uint8_t {
+    Independent,     // uniform random numbers, hashed from pixel, sample and frame
+    LowDiscrepancy,  // padded, scrambled (0,2)-sequences over the pixel's samples
 };
 
 // A block of samples: all of them fall in pixels [x0,x1) x [y0,y1), and blocks of one frame
@@ -136,6 +150,10 @@ struct SampleBlock {
     int face = -1;  // hemicube face, or -1
     // For face blocks: imageX/imageY are raster positions in a faceResolution^2 grid per face.
     int faceResolution = 0;
+    // What the sampler tells the integrator about its sequence (SampleStream reads these).
+    int samplesPerPixel = 1;
+    SampleSequence sequence = SampleSequence::Independent;
+    uint32_t seed = 0;  // the sampler's seed parameter, if it has one
     std::vector<CameraSample> samples;
 };
 

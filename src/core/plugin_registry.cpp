@@ -71,7 +71,7 @@ bool PluginRegistry::isValidName(std::string_view name) {
     auto alpha = [](char c) {
         return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
     };
-    if (!alpha(name[0])) return false;
+    // A leading digit is allowed (pbrt-v2's "02sequence" sampler): digits are no path.
     for (char c : name)
         if (!alpha(c) && !(c >= '0' && c <= '9')) return false;
     return true;

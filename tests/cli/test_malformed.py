@@ -200,7 +200,7 @@ ACCEPTED_SCENES = {
     "shape_before_worldbegin.pbrt": "Shape before WorldBegin",
     "unbalanced_attribute_begin.pbrt": "AttributeBegin without a matching AttributeEnd",
     "unbalanced_transform_begin.pbrt": "TransformBegin without a matching TransformEnd",
-    "unknown_integrator_plugin.pbrt": "'whitted' is not in this build",
+    "unknown_integrator_plugin.pbrt": "'igi' is not in this build",
     "unknown_parameter_name.pbrt": "'integer resolutoin' is not used",
     "unknown_shape_type.pbrt": "'teapot' is not a known shape type",
     "unsupported_shape.pbrt": "'cylinder' is not supported",

@@ -212,16 +212,17 @@ TEST(Loader, PbrtNamesNotInThisBuildUseAStandInWithAWarning) {
     std::vector<std::string> warnings;
     Diagnostics diag([&](const std::string& w) { warnings.push_back(w); });
     LoadedScene s = loadText(
-        std::string("Sampler \"halton\" \"integer pixelsamples\" 2\nAccelerator \"kdtree\"\n") +
+        std::string("Sampler \"pmj02bn\" \"integer pixelsamples\" 2\nAccelerator \"kdtree\"\n") +
             kWorld,
         registry, diag);
-    EXPECT_EQ(s.find(PluginCategory::Sampler)->name, "random");
+    EXPECT_EQ(s.find(PluginCategory::Sampler)->name, "lowdiscrepancy");
     EXPECT_EQ(s.find(PluginCategory::Accelerator)->name, "embree");
-    bool sawHalton = false;
+    bool sawStandIn = false;
     for (const std::string& w : warnings)
-        sawHalton = sawHalton || w.find("sampler 'halton' is not in this build; using 'random'") !=
-                                     std::string::npos;
-    EXPECT_TRUE(sawHalton);
+        sawStandIn = sawStandIn || w.find(
+                                       "sampler 'pmj02bn' is not in this build; using "
+                                       "'lowdiscrepancy'") != std::string::npos;
+    EXPECT_TRUE(sawStandIn);
 }
 
 TEST(Loader, ParameterTypesAreCheckedAgainstTheTable) {

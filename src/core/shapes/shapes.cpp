@@ -143,8 +143,10 @@ Geometry buildGeometry(const SceneDescription& scene, Diagnostics& diag,
                 throwSceneError(instance.location,
                                 "object '" + instance.objectName + "' is not defined");
             Geometry prototype;
-            for (const ShapeDesc& shape : object->second) {
+            for (size_t k = 0; k < object->second.size(); ++k) {
+                const ShapeDesc& shape = object->second[k];
                 ShapeOrigin origin;
+                origin.objectShapeIndex = static_cast<int>(k);
                 origin.type = shape.type;
                 origin.location = shape.location;
                 appendShape(shape, shape.objectToWorld, origin, prototype, diag, filesRead,

@@ -3,3 +3,7 @@ pbrt_add_plugin(integrator opengl_hemicube_visibility SOURCES opengl_hemicube_vi
 pbrt_add_plugin(integrator opengl_hemicube_visibility_global SOURCES opengl_hemicube_visibility_global.cpp LIBRARIES pbrt_gl)
 pbrt_add_plugin(integrator opengl_hemicube_visibility_fast SOURCES opengl_hemicube_visibility_fast.cpp LIBRARIES pbrt_gl)
 pbrt_add_plugin(integrator opengl_hemicube_visibility_fast_global SOURCES opengl_hemicube_visibility_fast_global.cpp LIBRARIES pbrt_gl)
+pbrt_add_plugin(integrator directlighting SOURCES directlighting.cpp LIBRARIES pbrt_shading)
+pbrt_add_plugin(integrator path SOURCES path.cpp LIBRARIES pbrt_shading)
+pbrt_add_plugin(integrator whitted SOURCES whitted.cpp LIBRARIES pbrt_shading)
+pbrt_add_plugin(integrator ambientocclusion SOURCES ambientocclusion.cpp LIBRARIES pbrt_shading)

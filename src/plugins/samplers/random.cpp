@@ -12,7 +12,7 @@ class RandomSampler final : public Sampler {
             PluginCategory::Sampler,
             "random",
             "Independent uniform random samples in each pixel (also stands in for pbrt's "
-            "low-discrepancy samplers).",
+            "independent and adaptive samplers).",
             {{"integer", "pixelsamples", "4", "samples per pixel"}},
             {"pixel-samples"},
             {}};
@@ -36,6 +36,9 @@ class RandomSampler final : public Sampler {
 
     void generateBlock(int frame, int index, SampleBlock& block) const override {
         tiles_.bounds(index, block);
+        block.samplesPerPixel = samplesPerPixel_;
+        block.sequence = SampleSequence::Independent;
+        block.seed = 0;
         Rng rng(blockSeed(frame, index), 0x5eed);
         block.samples.clear();
         block.samples.reserve(static_cast<size_t>(block.x1 - block.x0) * (block.y1 - block.y0) *
@@ -44,11 +47,12 @@ class RandomSampler final : public Sampler {
             for (int x = block.x0; x < block.x1; ++x)
                 for (int s = 0; s < samplesPerPixel_; ++s) {
                     CameraSample cs;
-                    cs.imageX = static_cast<float>(x) + rng.nextFloat();
-                    cs.imageY = static_cast<float>(y) + rng.nextFloat();
+                    cs.imageX = positionInPixel(x, rng.nextFloat());
+                    cs.imageY = positionInPixel(y, rng.nextFloat());
                     cs.lensU = rng.nextFloat();
                     cs.lensV = rng.nextFloat();
                     cs.time = rng.nextFloat();
+                    cs.pixelSample = static_cast<uint32_t>(s);
                     block.samples.push_back(cs);
                 }
     }

@@ -47,6 +47,9 @@ class StratifiedSampler final : public Sampler {
 
     void generateBlock(int frame, int index, SampleBlock& block) const override {
         tiles_.bounds(index, block);
+        block.samplesPerPixel = nx_ * ny_;
+        block.sequence = SampleSequence::Independent;
+        block.seed = 0;
         Rng rng(blockSeed(frame, index), 0x57a7);
         block.samples.clear();
         block.samples.reserve(static_cast<size_t>(block.x1 - block.x0) * (block.y1 - block.y0) *
@@ -58,11 +61,12 @@ class StratifiedSampler final : public Sampler {
                         float jx = jitter_ ? rng.nextFloat() : 0.5f;
                         float jy = jitter_ ? rng.nextFloat() : 0.5f;
                         CameraSample cs;
-                        cs.imageX = static_cast<float>(x) + (static_cast<float>(sx) + jx) / nx_;
-                        cs.imageY = static_cast<float>(y) + (static_cast<float>(sy) + jy) / ny_;
+                        cs.imageX = positionInPixel(x, (static_cast<float>(sx) + jx) / nx_);
+                        cs.imageY = positionInPixel(y, (static_cast<float>(sy) + jy) / ny_);
                         cs.lensU = jitter_ ? rng.nextFloat() : 0.5f;
                         cs.lensV = jitter_ ? rng.nextFloat() : 0.5f;
                         cs.time = jitter_ ? rng.nextFloat() : 0.5f;
+                        cs.pixelSample = static_cast<uint32_t>(sy * nx_ + sx);
                         block.samples.push_back(cs);
                     }
     }

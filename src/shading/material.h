@@ -1,0 +1,49 @@
+// Materials: what a surface's BSDF is, from its textures, at each shaded point.
+//
+// Simulated: matte / diffuse (Lambert; Oren-Nayar for sigma > 0), plastic (Lambert plus a
+// Trowbridge-Reitz gloss with a dielectric Fresnel term; coateddiffuse is approximated by it),
+// mirror, glass / dielectric (smooth), metal / conductor (Trowbridge-Reitz with the conductor
+// Fresnel term of eta + ik in RGB; specular when roughness is 0). Every other pbrt material
+// (measured, substrate, uber, ...) is matte, with one warning per type. "interface" and "none"
+// are no surface: rays pass through.
+//
+// Each material type has a parameter table (a PluginInfo with noun "material").
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/plugin.h"
+#include "core/scene_description.h"
+#include "shading/bsdf.h"
+#include "shading/texture.h"
+
+namespace pbrt {
+
+class Material {
+  public:
+    virtual ~Material() = default;
+    // The BSDF at a point with shading normal ns and geometric normal ng.
+    virtual BSDF bsdf(const TextureContext& at, const glm::vec3& ns,
+                      const glm::vec3& ng) const = 0;
+    // "interface"/"none": not a surface (rays continue through it).
+    virtual bool passThrough() const { return false; }
+};
+
+// Builds a material from its description. Unknown and unsimulated types give matte (Kd or
+// reflectance if given, else 0.5) with one warning per type; coateddiffuse gives plastic with
+// one warning.
+std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const TextureLibrary& textures,
+                                         Diagnostics& diagnostics);
+// pbrt's default material (matte, Kd 0.5).
+std::unique_ptr<Material> defaultMaterial();
+
+const std::vector<const PluginInfo*>& materialTables();
+
+// pbrt-v2/v3 roughness (a Blinn exponent's inverse) to a Trowbridge-Reitz alpha: the
+// Beckmann-Blinn equivalence alpha = sqrt(2 / (1/r + 2)), used for every roughness that is
+// "remapped"; pbrt-v4's remapping is alpha = sqrt(r).
+float roughnessToAlphaV2(float roughness);
+
+}  // namespace pbrt

@@ -1,0 +1,155 @@
+#!/usr/bin/env python3
+"""The shading plugins on the real pbrt scenes of ../shared/scenes, rendered small (--spp,
+--resolution): each renders, says what it does not simulate, and its image is plausible; a
+visibility run over a shaded scene opens none of its texture or light files.
+
+Run by ctest with PBRT, PBRT_SOURCE_DIR and PBRT_SHARED_SCENES_DIR set."""
+import json
+import os
+import struct
+import subprocess
+import tempfile
+import unittest
+import zlib
+
+PBRT = os.environ["PBRT"]
+SHARED = os.path.abspath(os.environ["PBRT_SHARED_SCENES_DIR"])
+
+
+def read_png(path):
+    """8-bit RGB PNG (what the image film writes) -> (width, height, rows of bytes)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, idat, width, height = 8, b"", 0, 0
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, colour = struct.unpack(">IIBB", body[:10])
+            assert depth == 8 and colour == 2, (depth, colour)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = zlib.decompress(idat)
+    stride = 3 * width
+    rows, previous = [], bytearray(stride)
+    for y in range(height):
+        start = y * (stride + 1)
+        kind, line = raw[start], bytearray(raw[start + 1:start + 1 + stride])
+        for i in range(stride):
+            a = line[i - 3] if i >= 3 else 0
+            b = previous[i]
+            c = previous[i - 3] if i >= 3 else 0
+            if kind == 1:
+                line[i] = (line[i] + a) & 255
+            elif kind == 2:
+                line[i] = (line[i] + b) & 255
+            elif kind == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif kind == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                predictor = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                line[i] = (line[i] + predictor) & 255
+        rows.append(bytes(line))
+        previous = line
+    return width, height, rows
+
+
+def mean_value(rows):
+    total = sum(sum(r) for r in rows)
+    return total / (len(rows) * len(rows[0]))
+
+
+# scene, warnings it must give, lowest plausible mean 8-bit value
+SCENES = [
+    ("pbrt-v2/killeroo-simple.pbrt", [], 15),
+    ("pbrt-v3/killeroo-simple.pbrt", [], 15),
+    ("pbrt-v4/killeroos/killeroo-simple.pbrt",
+     ["material 'coateddiffuse' is approximated by 'plastic'"], 15),
+    ("pbrt-v2/prt-teapot.pbrt",
+     ["surface integrator 'diffuseprt' is not in this build; using 'directlighting'"], 15),
+    ("pbrt-v2/bunny.pbrt", ["material 'measured' is not simulated; it is rendered as matte"], 40),
+    ("pbrt-v2/anim-moving-reflection.pbrt",
+     ["motion (ActiveTransform / TransformTimes) is not simulated"], 10),
+]
+
+
+def render(scene, out_dir, extra=()):
+    out = os.path.join(out_dir, "out.png")
+    stats = os.path.join(out_dir, "stats.json")
+    args = [PBRT, "--quiet", "--spp", "4", "--resolution", "48x48", "--outfile", out,
+            "--stats", stats] + list(extra) + [scene]
+    r = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    with open(stats) as f:
+        return r, out, json.load(f)
+
+
+class RealScenes(unittest.TestCase):
+    def test_each_renders_and_says_what_it_leaves_out(self):
+        for scene, warnings, low in SCENES:
+            with self.subTest(scene=scene), tempfile.TemporaryDirectory() as d:
+                r, out, stats = render(os.path.join(SHARED, scene), d)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                for w in warnings:
+                    self.assertIn(w, r.stderr)
+                self.assertNotIn("error", r.stderr)
+                self.assertEqual(stats["shading_samples_dropped"], 0)
+                width, height, rows = read_png(out)
+                self.assertEqual((width, height), (48, 48))
+                m = mean_value(rows)
+                self.assertGreater(m, low, scene)
+                self.assertLess(m, 250, scene)
+
+    def test_directlighting_reads_the_maps_a_visibility_run_does_not(self):
+        scene = os.path.join(SHARED, "pbrt-v2/anim-moving-reflection.pbrt")
+        maps = ["textures/lines.exr", "textures/grace_latlong.exr"]
+        with tempfile.TemporaryDirectory() as d:
+            r, _, stats = render(scene, d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            read = "\n".join(stats["files_read"])
+            for m in maps:
+                self.assertIn(m, read)
+            # The same scene through the visibility integrator: a wrapper names it first.
+            wrapper = os.path.join(d, "visibility.pbrt")
+            with open(wrapper, "w") as f:
+                f.write('SurfaceIntegrator "visibility"\nInclude "%s"\n' % scene)
+            r, _, stats = render(wrapper, d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            read = "\n".join(stats["files_read"])
+            for m in maps:
+                self.assertNotIn(m, read)
+            self.assertIn("is kept as a description", r.stderr)
+
+    def test_integrator_names_of_v3_and_v4_map_to_these(self):
+        with tempfile.TemporaryDirectory() as d:
+            scene = os.path.join(d, "s.pbrt")
+            for name, expected in [("volpath", "using 'path'"), ("bdpt", "using 'path'"),
+                                   ("photonmap", "using 'directlighting'"),
+                                   ("pathh", "did you mean 'path'")]:
+                with open(scene, "w") as f:
+                    f.write('Integrator "%s"\nWorldBegin\nLightSource "point"\n'
+                            'Shape "sphere"\nWorldEnd\n' % name)
+                r, _, _ = render(scene, d)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertIn(expected, r.stderr, name)
+
+    def test_a_scene_with_lights_and_no_integrator_is_shaded(self):
+        with tempfile.TemporaryDirectory() as d:
+            scene = os.path.join(d, "s.pbrt")
+            with open(scene, "w") as f:
+                f.write('LookAt 0 0 -3 0 0 0 0 1 0\nCamera "perspective" "float fov" 30\n'
+                        'WorldBegin\nLightSource "point" "rgb I" [5 5 5] "point3 from" [0 0 -3]\n'
+                        'Material "matte" "rgb Kd" [1 0 0]\nShape "sphere"\nWorldEnd\n')
+            r, out, stats = render(scene, d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("directlighting", stats["plugins_loaded"])
+            _, _, rows = read_png(out)
+            centre = rows[24][24 * 3:24 * 3 + 3]
+            self.assertGreater(centre[0], 100)  # red sphere, lit head-on
+            self.assertEqual(centre[1], 0)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
