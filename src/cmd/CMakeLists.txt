@@ -1,5 +1,5 @@
 add_executable(pbrt pbrt.cpp plugin_docs.cpp)
-target_link_libraries(pbrt PRIVATE pbrt_core)
+target_link_libraries(pbrt PRIVATE pbrt_core pbrt_shading)
 target_compile_options(pbrt PRIVATE ${PBRT_WARNING_FLAGS})
 set_target_properties(pbrt PROPERTIES
   BUILD_RPATH "$ORIGIN/../lib"
@@ -13,3 +13,11 @@ set_target_properties(pbrt-vismap PROPERTIES
   BUILD_RPATH "$ORIGIN/../lib"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS pbrt-vismap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(pbrt-image pbrt_image.cpp)
+target_link_libraries(pbrt-image PRIVATE pbrt_core)
+target_compile_options(pbrt-image PRIVATE ${PBRT_WARNING_FLAGS})
+set_target_properties(pbrt-image PROPERTIES
+  BUILD_RPATH "$ORIGIN/../lib"
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS pbrt-image RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -48,6 +48,10 @@ options:
                       xsamples = ysamples = sqrt(N) rounded)
   --resolution WxH    image size, replacing the film's xresolution and yresolution
   --outfile FILE      the film's output file, replacing its filename
+  --cropwindow X0 X1 Y0 Y1
+                      render only this part of the image (fractions), replacing the film's
+  --sampler NAME      the sampler, replacing the scene's (and its parameters: use --spp)
+  --seed N            the sampler's seed (low-discrepancy samplers): another set of samples
 
 Ctrl-C (SIGINT) or SIGTERM stops a sequence after the frames in flight (exit status 130);
 rerun with --resume to render the rest. A second Ctrl-C stops at once.
@@ -62,8 +66,9 @@ struct Options {
     std::string describe, statsFile;
     int threads = 0;
     int64_t frameBegin = -1, frameEnd = -1;
-    int spp = 0, xResolution = 0, yResolution = 0;
-    std::string outfile;
+    int spp = 0, xResolution = 0, yResolution = 0, seed = -1;
+    std::string outfile, sampler;
+    std::vector<double> cropWindow;
 };
 
 int wholeNumber(const std::string& text, const char* flag, long low, long high) {
@@ -93,8 +98,22 @@ void applyOverrides(const Options& o, pbrt::SceneDescription& d) {
         spec.name = pbrt::defaultPluginName(category);
         spec.directive = pbrt::categoryDirective(category);
     };
+    if (!o.sampler.empty()) {
+        d.sampler.name = o.sampler;
+        d.sampler.directive = "Sampler";
+        d.sampler.params = pbrt::ParamSet{};
+    }
     if (o.spp > 0) name(d.sampler, pbrt::PluginCategory::Sampler);
-    if (o.xResolution > 0 || !o.outfile.empty()) name(d.film, pbrt::PluginCategory::Film);
+    if (o.xResolution > 0 || !o.outfile.empty() || !o.cropWindow.empty())
+        name(d.film, pbrt::PluginCategory::Film);
+    if (!o.cropWindow.empty()) {
+        pbrt::Param p;
+        p.type = pbrt::ParamType::Float;
+        p.typeName = "float";
+        p.name = "cropwindow";
+        p.numbers = o.cropWindow;
+        d.film.params.add(p);
+    }
     if (o.spp > 0) {
         const bool stratified = !d.sampler.given() || d.sampler.name == "stratified";
         if (stratified) {
@@ -104,6 +123,10 @@ void applyOverrides(const Options& o, pbrt::SceneDescription& d) {
         } else {
             d.sampler.params.add(integerParam("pixelsamples", o.spp));
         }
+    }
+    if (o.seed >= 0) {
+        name(d.sampler, pbrt::PluginCategory::Sampler);
+        d.sampler.params.add(integerParam("seed", o.seed));
     }
     if (o.xResolution > 0) {
         d.film.params.add(integerParam("xresolution", o.xResolution));
@@ -180,6 +203,22 @@ Options parseArguments(int argc, char** argv) {
                                        "'");
             o.xResolution = wholeNumber(v.substr(0, x), "--resolution", 1, 65536);
             o.yResolution = wholeNumber(v.substr(x + 1), "--resolution", 1, 65536);
+        } else if (a == "--cropwindow") {
+            o.cropWindow.clear();
+            for (int k = 0; k < 4; ++k) {
+                const std::string v = value(i, "--cropwindow");
+                char* end = nullptr;
+                const double x = std::strtod(v.c_str(), &end);
+                if (v.empty() || *end != 0 || !(x >= 0 && x <= 1))
+                    throw pbrt::UsageError(
+                        "--cropwindow needs four fractions X0 X1 Y0 Y1 in [0, 1], not '" + v +
+                        "'");
+                o.cropWindow.push_back(x);
+            }
+        } else if (a == "--seed") {
+            o.seed = wholeNumber(value(i, "--seed"), "--seed", 0, 2147483647);
+        } else if (a == "--sampler") {
+            o.sampler = value(i, "--sampler");
         } else if (a == "--outfile") {
             o.outfile = value(i, "--outfile");
         } else if (a == "--stats") {

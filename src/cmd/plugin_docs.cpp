@@ -4,6 +4,9 @@
 #include <sstream>
 
 #include "core/filter.h"
+#include "shading/light.h"
+#include "shading/material.h"
+#include "shading/texture.h"
 
 namespace pbrt {
 
@@ -106,6 +109,42 @@ std::string pluginReferenceMarkdown(const std::vector<const PluginInfo*>& plugin
         if (!p->details.empty()) out << "\n" << p->details << "\n";
         out << "\n```\nPixelFilter \"" << p->name << "\"\n```\n";
         parameterTable(out, *p);
+    }
+    struct ShadingSection {
+        const char* title;
+        const char* directive;
+        const char* text;
+        const std::vector<const PluginInfo*>& tables;
+    };
+    const ShadingSection sections[] = {
+        {"Lights", "LightSource",
+         "Built only when the surface integrator shades (directlighting, path, whitted): a "
+         "visibility run keeps them as descriptions and opens none of their files. Every light "
+         "takes `float scale`. `AreaLightSource \"area\"` (pbrt-v4: `\"diffuse\"`) makes the "
+         "shapes after it in its attribute block emit.",
+         lightTables()},
+        {"Materials", "Material",
+         "Built only when the surface integrator shades. `spectrum texture` parameters take an "
+         "`rgb`/`color`, `spectrum` (wavelength-value pairs, a .spd file or a pbrt-v4 named "
+         "spectrum), `blackbody` or `xyz` value, a grey `float`, or `texture` naming a texture; "
+         "`float texture` ones a number or a float texture. Any other pbrt material (measured, "
+         "substrate, uber, translucent, ...) renders as matte with one warning; `interface` "
+         "and `none` are no surface.",
+         materialTables()},
+        {"Textures", "Texture \"name\" \"spectrum\"",
+         "Float and spectrum (`color`) textures of these classes; any other class is the "
+         "constant 1 with one warning. Texture coordinates: the shape's `uv` (triangle meshes "
+         "without uv use pbrt's (0,0), (1,0), (1,1) per triangle).",
+         textureTables()},
+    };
+    for (const ShadingSection& section : sections) {
+        out << "\n## " << section.title << "\n\n" << section.text << "\n";
+        for (const PluginInfo* p : section.tables) {
+            out << "\n### `" << p->name << "`\n\n" << p->summary << "\n";
+            if (!p->details.empty()) out << "\n" << p->details << "\n";
+            out << "\n```\n" << section.directive << " \"" << p->name << "\"\n```\n";
+            parameterTable(out, *p);
+        }
     }
     return out.str();
 }

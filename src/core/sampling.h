@@ -152,7 +152,7 @@ class SampleStream {
           pixelHash_(pixelSequenceHash(static_cast<int64_t>(std::floor(sample.imageX)),
                                        static_cast<int64_t>(std::floor(sample.imageY)), frame,
                                        block.face, block.seed)),
-          rng_(pixelHash_, sample.pixelSample) {}
+          rng_(hashValues(pixelHash_, sample.pixelSample), 0x5a3b) {}
 
     float get1D() {
         const uint32_t d = dimension_++;

@@ -1,6 +1,7 @@
 #include "shading/warp.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pbrt {
 
@@ -37,8 +38,12 @@ float Distribution1D::sample(float u, float* pdf, int* offset) const {
     float du = width > 0 ? (u - cdf_[i]) / width : 0.5f;
     const float n = static_cast<float>(count());
     if (pdf) *pdf = integral_ > 0 ? std::max(values_[i], 0.0f) / integral_ : 1.0f;
-    float x = (static_cast<float>(i) + du) / n;
-    return std::min(x, 0.99999994f);
+    float x = std::min((static_cast<float>(i) + du) / n, 0.99999994f);
+    // Rounding can carry x into a neighbouring piece (as pdf() finds it: floor(x * n)), even
+    // into one of value 0: keep it inside piece i, so that pdf(x) is the density returned.
+    while (x > 0 && static_cast<int>(x * n) > i) x = std::nextafter(x, 0.0f);
+    while (x < 0.99999994f && static_cast<int>(x * n) < i) x = std::nextafter(x, 1.0f);
+    return x;
 }
 
 int Distribution1D::sampleDiscrete(float u, float* probability) const {

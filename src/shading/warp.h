@@ -2,6 +2,7 @@
 // piecewise-constant distributions (1D and 2D) for importance sampling tabulated functions.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -98,7 +99,12 @@ class Distribution1D {
     float sample(float u, float* pdf, int* offset) const;
     int sampleDiscrete(float u, float* probability) const;
     float pdf(float x) const;  // density at x in [0,1)
-    float discreteProbability(int i) const { return integral_ > 0 ? values_[i] / (integral_ * count()) : 0; }
+    // The chance sampleDiscrete() picks piece i (uniform when every value is 0).
+    float discreteProbability(int i) const {
+        const float v = std::max(values_[static_cast<size_t>(i)], 0.0f);
+        return integral_ > 0 ? v / (integral_ * static_cast<float>(count()))
+                             : 1.0f / static_cast<float>(count());
+    }
     float cdf(int i) const { return cdf_[static_cast<size_t>(i)]; }  // probability of pieces < i
     int count() const { return static_cast<int>(values_.size()); }
     float integral() const { return integral_; }  // mean of the values

@@ -13,6 +13,7 @@ import unittest
 import zlib
 
 PBRT = os.environ["PBRT"]
+PBRT_IMAGE = os.environ["PBRT_IMAGE"]
 SHARED = os.path.abspath(os.environ["PBRT_SHARED_SCENES_DIR"])
 
 
@@ -149,6 +150,74 @@ class RealScenes(unittest.TestCase):
             centre = rows[24][24 * 3:24 * 3 + 3]
             self.assertGreater(centre[0], 100)  # red sphere, lit head-on
             self.assertEqual(centre[1], 0)
+
+
+class ImageTool(unittest.TestCase):
+    """pbrt-image, and the options that change a scene's film and sampler from the command
+    line (--spp, --resolution, --outfile, --cropwindow, --sampler, --seed)."""
+
+    def render_exr(self, d, name, extra):
+        scene = os.path.join(d, "s.pbrt")
+        with open(scene, "w") as f:
+            f.write('LookAt 0 0 -4 0 0 0 0 1 0\nCamera "perspective" "float fov" 40\n'
+                    'Film "image" "integer xresolution" 640 "integer yresolution" 480\n'
+                    'Sampler "stratified"\nWorldBegin\n'
+                    'LightSource "infinite" "rgb L" [1 1 1]\n'
+                    'Material "matte" "rgb Kd" [0.5 0.5 0.5]\nShape "sphere"\nWorldEnd\n')
+        out = os.path.join(d, name + ".exr")
+        r = subprocess.run([PBRT, "--quiet", "--outfile", out] + extra + [scene],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return out
+
+    def diff(self, a, b):
+        r = subprocess.run([PBRT_IMAGE, "diff", "--json", a, b], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return json.loads(r.stdout)
+
+    def test_error_falls_with_samples_and_diff_reports_it(self):
+        with tempfile.TemporaryDirectory() as d:
+            common = ["--resolution", "32x24", "--sampler", "lowdiscrepancy"]
+            ref = self.render_exr(d, "ref", common + ["--spp", "256", "--seed", "3"])
+            errors = [self.diff(ref, self.render_exr(d, "n%d" % n, common + ["--spp", str(n)]))
+                      for n in (1, 16)]
+            self.assertGreater(errors[0]["rmse"], 2 * errors[1]["rmse"])
+            self.assertEqual(self.diff(ref, ref)["rmse"], 0)
+            # The sphere (matte 0.5 under radiance 1) reads 0.5, the sky 1: the mean is between.
+            self.assertGreater(errors[0]["reference_mean"], 0.5)
+            self.assertLess(errors[0]["reference_mean"], 1.0)
+            r = subprocess.run([PBRT_IMAGE, "info", ref], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("32 x 24 pixels", r.stdout)
+            png = os.path.join(d, "ref.png")
+            r = subprocess.run([PBRT_IMAGE, "topng", ref, png, "--exposure", "-1"],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            width, height, rows = read_png(png)
+            self.assertEqual((width, height), (32, 24))
+            self.assertLess(max(rows[0]), 200)  # the sky, 1 at -1 stop: sRGB(0.5) = 188
+
+    def test_cropwindow_and_mismatched_images(self):
+        with tempfile.TemporaryDirectory() as d:
+            full = self.render_exr(d, "full", ["--resolution", "32x24", "--spp", "4"])
+            crop = self.render_exr(d, "crop", ["--resolution", "32x24", "--spp", "4",
+                                               "--cropwindow", "0.25", "0.75", "0", "0.5"])
+            r = subprocess.run([PBRT_IMAGE, "info", crop], capture_output=True, text=True)
+            self.assertIn("16 x 12 pixels at (8, 0) of a 32 x 24 display window", r.stdout)
+            r = subprocess.run([PBRT_IMAGE, "diff", full, crop], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("is 32 x 24 but", r.stderr)
+            r = subprocess.run([PBRT_IMAGE, "diff", full, os.path.join(d, "missing.exr")],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("missing.exr", r.stderr)
+            for args in [[], ["bogus"], ["diff", full], ["topng", full]]:
+                r = subprocess.run([PBRT_IMAGE] + args, capture_output=True, text=True)
+                self.assertEqual(r.returncode, 2, args)
+            for args in [["--spp", "0"], ["--resolution", "32"], ["--cropwindow", "0", "2", "0",
+                                                                  "1"], ["--seed", "-1"]]:
+                r = subprocess.run([PBRT] + args + [full], capture_output=True, text=True)
+                self.assertEqual(r.returncode, 2, args)
 
 
 if __name__ == "__main__":
