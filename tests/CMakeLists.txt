@@ -15,6 +15,13 @@ target_compile_definitions(core_tests PRIVATE
 # Labels (core, pipeline, cli) pick the subset scripts/sanitize.sh --subset runs.
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
+# The shading library (src/shading): BSDFs, warps, lights, textures, spectra and materials.
+file(GLOB shading_test_sources CONFIGURE_DEPENDS shading/*_test.cpp)
+add_executable(shading_tests ${shading_test_sources})
+target_link_libraries(shading_tests PRIVATE pbrt_shading pbrt_core GTest::gtest GTest::gtest_main)
+target_compile_options(shading_tests PRIVATE ${PBRT_WARNING_FLAGS})
+gtest_discover_tests(shading_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
 add_subdirectory(plugins)
 
 # Plugin loading, the loader, and whole renders through the real plugins.
@@ -52,6 +59,11 @@ add_test(NAME cli_malformed COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE
 set_tests_properties(cli_malformed PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 add_subdirectory(gl)
+
+# The shading plugins on the real scenes, rendered small.
+add_test(NAME cli_shading COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_shading.py)
+set_tests_properties(cli_shading PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_IMAGE=$<TARGET_FILE:pbrt-image>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 
 add_test(NAME cli_reliability COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_reliability.py)
 set_tests_properties(cli_reliability PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT

@@ -281,7 +281,9 @@ bool isSimilarity(const Mat4& m, double* scale) {
 }  // namespace
 
 glm::vec2 directionToLatLong(const glm::vec3& w) {
-    const float theta = std::acos(std::clamp(w.z, -1.0f, 1.0f));
+    // atan2, not acos(z): acos loses most of its precision near the poles (|z| ~ 1), where
+    // the density's 1 / sin(theta) then disagrees with the sampled one by up to 1%.
+    const float theta = std::atan2(std::sqrt(w.x * w.x + w.y * w.y), w.z);
     float phi = std::atan2(w.y, w.x);
     if (phi < 0) phi += 2 * kPi;
     return {phi / (2 * kPi), theta / kPi};

@@ -363,7 +363,17 @@ std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const Texture
                              " (and so is every other '" + type + "' material)");
         return std::make_unique<MatteMaterial>(kd, nullptr);
     }
-    checkParameters(raw, *info, desc.location, diag);
+    // glass/dielectric take a named spectrum for eta ("spectrum eta" "glass-BK7", pbrt-v4),
+    // which the table's "float texture eta" would reject: check it as a spectrum there.
+    const Param* namedEta = type == "glass" || type == "dielectric" ? raw.find("eta") : nullptr;
+    if (namedEta && namedEta->type == ParamType::Spectrum) {
+        PluginInfo spectralEta = *info;
+        for (ParamSpec& spec : spectralEta.params)
+            if (spec.name == "eta") spec.type = "spectrum";
+        checkParameters(raw, spectralEta, desc.location, diag);
+    } else {
+        checkParameters(raw, *info, desc.location, diag);
+    }
     PluginParams p(raw, *info, desc.location);
     for (const char* bump : {"bumpmap", "displacement", "normalmap"})
         if (p.has(bump)) {
