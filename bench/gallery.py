@@ -44,8 +44,12 @@ SCENES = [
 ]
 
 
+def scene_text(scene_path):
+    return "\n".join(line.split("#", 1)[0] for line in open(scene_path))
+
+
 def film_size(scene_path):
-    text = open(scene_path).read()
+    text = scene_text(scene_path)
     def value(name, default):
         m = re.search(r'"integer %s"\s*\[?\s*(\d+)' % name, text)
         return int(m.group(1)) if m else default
@@ -53,7 +57,7 @@ def film_size(scene_path):
 
 
 def samples(scene_path):
-    text = open(scene_path).read()
+    text = scene_text(scene_path)
     m = re.search(r'"integer pixelsamples"\s*\[?\s*(\d+)', text)
     if m:
         return int(m.group(1))

@@ -11,6 +11,7 @@ is pbrt-image diff --clamp 1 (values clamped to [0, 1], what a PNG shows) agains
 reference, which is rendered with the low-discrepancy sampler at a high count and another
 seed (so that it shares no samples with the renders it judges)."""
 import argparse
+import datetime
 import json
 import os
 import subprocess
@@ -91,12 +92,26 @@ def main():
     with open(path, "w") as f:
         json.dump(results, f, indent=1)
     print("wrote %s" % path, file=sys.stderr)
-    print("| scene | sampler | spp | seconds | RMSE | relative RMSE |")
-    print("|---|---|---|---|---|---|")
+    table = ["| scene | sampler | spp | seconds | RMSE | relative RMSE |",
+             "|---|---|---|---|---|---|"]
     for r in results:
-        print("| %s | `%s` | %d | %.2f | %.5f | %.2f%% |" % (
+        table.append("| %s | `%s` | %d | %.2f | %.5f | %.2f%% |" % (
             r["case"], r["sampler"], r["spp"], r["seconds"], r["rmse"],
             100 * r["relative_rmse"]))
+    table.append("")
+    table.append("%dx%d pixels, %d threads; seconds are whole runs (parse, BVH, render, write), "
+                 "measured by `bench/shading_convergence.py` on %s." % (
+                     size, size, os.cpu_count(), datetime.date.today().isoformat()))
+    print("\n".join(table))
+    if not args.quick:
+        doc = os.path.join(ROOT, "docs", "shading.md")
+        text = open(doc).read()
+        begin = text.index("<!-- convergence:begin")
+        begin = text.index("\n", begin) + 1
+        end = text.index("<!-- convergence:end -->")
+        with open(doc, "w") as f:
+            f.write(text[:begin] + "\n".join(table) + "\n" + text[end:])
+        print("wrote the table into docs/shading.md", file=sys.stderr)
     subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "bench", "shading_plot.py"), path,
                     os.path.join(ROOT, "docs", "images", "shading-convergence.png")])
 

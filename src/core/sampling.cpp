@@ -124,12 +124,14 @@ uint32_t nestedScramble(uint32_t value, uint64_t seed) {
 
 namespace {
 
+// One mixing round per seed (pixelHash is already well mixed): these run for every dimension
+// of every sample, so they are kept cheap.
 uint64_t permutationSeed(uint64_t pixelHash, uint32_t pair) {
-    return hashValues(pixelHash, pair, 0x7065726dULL);  // "perm"
+    return mixBits(pixelHash ^ (0x7065726dULL + pair * 0x9e3779b97f4a7c15ULL));  // "perm"
 }
 
 uint64_t scrambleSeed(uint64_t pixelHash, uint32_t dimension) {
-    return hashValues(pixelHash, dimension, 0x6f77656eULL);  // "owen"
+    return mixBits(pixelHash ^ (0x6f77656eULL + dimension * 0xd1b54a32d192ed03ULL));  // "owen"
 }
 
 // A 32-bit fraction as a float in [0, 1): its top 24 bits, exactly representable.

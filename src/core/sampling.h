@@ -163,8 +163,14 @@ class SampleStream {
     glm::vec2 get2D() {
         // A pair starts on an even dimension so that its two values are one (0,2) point.
         if (dimension_ & 1u) ++dimension_;
-        float u = get1D();
-        return {u, get1D()};
+        if (sequence_ == SampleSequence::LowDiscrepancy) {
+            const uint32_t pair = dimension_ >> 1;
+            dimension_ += 2;
+            return lowDiscrepancySample2D(index_, count_, pair, pixelHash_);
+        }
+        dimension_ += 2;
+        const float u = rng_.nextFloat();
+        return {u, rng_.nextFloat()};
     }
 
   private:
