@@ -29,7 +29,7 @@ SCENES = [
      "floor lights the killeroos' undersides."),
     ("killeroo-v4", "pbrt-v4/killeroos/killeroo-simple.pbrt",
      "pbrt-v4 killeroo-simple: v4 syntax (`diffuse`, `coateddiffuse` approximated by plastic, "
-     "`rgb` film, `levels`); no integrator named, so `directlighting`."),
+     "`rgb` film, `levels`); no integrator named, so `path`, pbrt-v4's default."),
     ("prt-teapot", "pbrt-v2/prt-teapot.pbrt",
      "pbrt-v2 prt-teapot: the infinite light from grace_latlong.exr, importance-sampled; "
      "`diffuseprt` renders through `directlighting` (with a warning) until the PRT plugin "

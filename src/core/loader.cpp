@@ -80,20 +80,23 @@ const PluginSpec& specOf(const SceneDescription& d, PluginCategory category) {
     return d.film;
 }
 
-// Resolves the name, opens the module. Errors carry the directive's location.
+// Resolves the name, opens the module. Errors carry the directive's location. imageOutput: the
+// film makes images (not vismaps), so an integrator name pbrt knows may fall back to one that
+// shades.
 ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category, PluginRegistry& registry,
-                       Diagnostics& diag) {
+                       Diagnostics& diag, bool imageOutput = false) {
     const PluginSpec& spec = specOf(d, category);
     ResolvedPlugin r;
     r.category = category;
     r.spec = spec.given() ? &spec : nullptr;
     r.writtenName = spec.name;
     r.name = spec.given() ? spec.name : defaultPluginName(category);
-    // pbrt-v2 renders a scene without an integrator by direct lighting; with no light to shade
-    // by, the visibility integrator (this renderer's own default) is the useful picture.
-    if (!spec.given() && category == PluginCategory::Integrator &&
+    // An image of a scene with lights and no integrator is shaded as its pbrt would: direct
+    // lighting (pbrt-v2) or path tracing (v3, v4). With no light, or a vismap film, the
+    // visibility integrator (this renderer's own default) is the useful result.
+    if (!spec.given() && category == PluginCategory::Integrator && imageOutput &&
         (!d.lights.empty() || !d.areaLights.empty()))
-        r.name = "directlighting";
+        r.name = guessPbrtVersion(d) >= 3 ? "path" : "directlighting";
     SourceLocation where = spec.given() ? spec.location : SourceLocation{};
     try {
         std::string path = registry.findModule(category, r.name);
@@ -117,7 +120,7 @@ ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category, Plugi
                 }
                 // Any other integrator name renders by direct lighting (old scenes name many
                 // integrators); a close name is suggested.
-                if (category == PluginCategory::Integrator) {
+                if (category == PluginCategory::Integrator && imageOutput) {
                     std::string message = "unknown surface integrator '" + r.name + "'";
                     std::vector<std::string> close =
                         closestNames(r.name, registry.namesIn(category));
@@ -238,6 +241,23 @@ const char* defaultPluginName(PluginCategory category) {
     return "";
 }
 
+int guessPbrtVersion(const SceneDescription& d) {
+    static const char* const kV4Materials[] = {
+        "diffuse",   "coateddiffuse",       "conductor",     "dielectric", "coatedconductor",
+        "thindielectric", "diffusetransmission", "measured_v4"};
+    if (!d.colorSpace.empty() || !d.options.empty()) return 4;
+    if (d.film.given() && (d.film.name == "rgb" || d.film.name == "gbuffer" ||
+                           d.film.name == "spectral"))
+        return 4;
+    for (const MaterialDesc& m : d.materials)
+        for (const char* v4 : kV4Materials)
+            if (m.type == v4) return 4;
+    for (const LightDesc& l : d.areaLights)
+        if (l.type == "diffuse") return 4;
+    if (d.surfaceIntegrator.given() && d.surfaceIntegrator.directive == "Integrator") return 3;
+    return 2;
+}
+
 const ResolvedPlugin* LoadedScene::find(PluginCategory category) const {
     for (const ResolvedPlugin& r : resolved)
         if (r.category == category) return &r;
@@ -265,7 +285,8 @@ void checkParameters(const ParamSet& params, const PluginInfo& info,
         // "float texture" and "spectrum texture" (materials) take a value or a named texture.
         bool compatible = written == s->type || (s->type == "float" && written == "integer") ||
                           (s->type == "string" && written == "texture") ||
-                          (s->type == "spectrum" && spectral) ||
+                          (s->type == "spectrum" &&
+                           (spectral || written == "float" || written == "integer")) ||
                           (s->type == "spectrum texture" &&
                            (spectral || written == "texture" || written == "float" ||
                             written == "integer")) ||
@@ -308,8 +329,11 @@ std::vector<std::string> compatibilityConflicts(const std::vector<ResolvedPlugin
 LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry, Diagnostics& diag) {
     LoadedScene out;
     for (PluginCategory c : {PluginCategory::Film, PluginCategory::Sampler, PluginCategory::Camera,
-                             PluginCategory::Integrator, PluginCategory::Renderer})
-        out.resolved.push_back(resolve(d, c, registry, diag));
+                             PluginCategory::Integrator, PluginCategory::Renderer}) {
+        const bool imageOutput = !out.resolved.empty() &&
+                                 !out.resolved[0].module->info->providesCapability("vismap-output");
+        out.resolved.push_back(resolve(d, c, registry, diag, imageOutput));
+    }
 
     // The accelerator is opened only if the scene names one or the integrator traces rays.
     const ResolvedPlugin& integrator = out.resolved[3];

@@ -42,6 +42,13 @@ struct LoadedScene {
 // The defaults used when a scene names no plugin of a category.
 const char* defaultPluginName(PluginCategory category);
 
+// Which pbrt the scene was written for, from what it uses: 4 for pbrt-v4 names (film "rgb",
+// materials "diffuse", "coateddiffuse", "conductor", "dielectric", ..., AreaLightSource
+// "diffuse", ColorSpace, Option), 3 for the Integrator directive of pbrt-v3, else 2 (v1/v2).
+// Where the versions differ (the default integrator, image-texture orientation, roughness
+// remapping) the scene's own version is followed.
+int guessPbrtVersion(const SceneDescription& description);
+
 // Throws SceneError (with the directive's location) for any problem.
 LoadedScene loadScene(const SceneDescription& description, PluginRegistry& registry,
                       Diagnostics& diagnostics);

@@ -86,17 +86,18 @@ bool BSDF::hasSpecular() const {
 }
 
 RGB BSDF::lobeF(const Lobe& lobe, const glm::vec3& wo, const glm::vec3& wi) const {
-    // Reflection lobes only: wo and wi on the same side (of the shading frame, after the
-    // geometric test in f()). The lobe is mirrored to wo's side: surfaces are two-sided.
-    if (!sameHemisphere(wo, wi)) return RGB(0.0f);
+    // Reflection lobes only (f() has checked that wo and wi are on one side of the geometric
+    // surface). The lobe is mirrored to wo's side: surfaces are two-sided. Diffuse lobes do not
+    // also ask for one side of the shading normal (as pbrt), so that interpolated normals do
+    // not darken a smooth mesh's terminator; glossy ones do.
     glm::vec3 o = wo, i = wi;
     if (o.z < 0) {
         o.z = -o.z;
         i.z = -i.z;
     }
+    if (lobe.kind == Lobe::Kind::Lambert) return lobe.color * kInvPi;
+    if (lobe.kind != Lobe::Kind::OrenNayar && !sameHemisphere(wo, wi)) return RGB(0.0f);
     switch (lobe.kind) {
-        case Lobe::Kind::Lambert:
-            return lobe.color * kInvPi;
         case Lobe::Kind::OrenNayar: {
             const float sinI = std::sqrt(sin2Theta(i)), sinO = std::sqrt(sin2Theta(o));
             float maxCos = 0;

@@ -17,7 +17,8 @@ namespace pbrt {
 namespace {
 
 PluginInfo lightInfo(std::string name, std::string summary, std::vector<ParamSpec> params) {
-    params.push_back({"float", "scale", "1", "multiplies the emission"});
+    params.push_back({"spectrum", "scale", "1",
+                      "multiplies the emission (a number, pbrt-v4; or a colour, pbrt-v2/v3)"});
     PluginInfo info{PluginCategory::Integrator, std::move(name), std::move(summary),
                     std::move(params), {}, {}};
     info.noun = "light";
@@ -39,7 +40,8 @@ const PluginInfo& spotInfo() {
          {"point3", "from", "0 0 0", "position"},
          {"point3", "to", "0 0 1", "the cone points from 'from' to 'to'"},
          {"float", "coneangle", "30", "half-angle of the cone, degrees"},
-         {"float", "conedelta", "5", "width of the falloff inside the cone's edge, degrees"},
+         {"float", "conedeltaangle", "5",
+          "width of the falloff inside the cone's edge, degrees"},
          {"float", "power", "", "pbrt-v4 normalization by power; not simulated (warning)"}});
     return kInfo;
 }
@@ -61,6 +63,7 @@ const PluginInfo& infiniteInfo() {
          {"string", "mapname", "", "latitude-longitude OpenEXR map (pbrt-v2/v3)"},
          {"string", "filename", "", "the map (pbrt-v4 name; read as latitude-longitude)"},
          {"integer", "nsamples", "1", "samples per direct-lighting estimate"},
+         {"integer", "samples", "", "pbrt-v3's name for nsamples"},
          {"float", "illuminance", "", "pbrt-v4 normalization; not simulated (warning)"},
          {"point3", "portal", "", "pbrt-v4 portal; not simulated (warning)"}});
     return kInfo;
@@ -73,6 +76,8 @@ const PluginInfo& areaInfo() {
         {{"spectrum", "L", "1 1 1", "emitted radiance"},
          {"bool", "twosided", "false", "emit on both sides (default: the surface normal's side)"},
          {"integer", "nsamples", "1", "samples per direct-lighting estimate"},
+         {"integer", "samples", "", "pbrt-v3's name for nsamples"},
+         {"float", "power", "", "pbrt-v4 normalization by power; not simulated (warning)"},
          {"string", "filename", "", "pbrt-v4 image emission; not simulated (warning)"}});
     return kInfo;
 }
@@ -87,6 +92,11 @@ RGB spectrumOr(const PluginParams& p, const char* name, const RGB& fallback,
                const std::string& dir) {
     const Param* param = p.raw().find(name);
     return param ? spectrumParameter(*param, dir) : fallback;
+}
+
+// nsamples, or pbrt-v3's samples.
+int sampleCountOf(const PluginParams& p) {
+    return std::max(1, p.has("samples") ? p.getInt("samples") : p.getInt("nsamples"));
 }
 
 void warnUnsimulated(const PluginParams& p, Diagnostics& diag, const std::string& type,
@@ -373,11 +383,13 @@ bool AreaLight::sample(const glm::vec3& p, const glm::vec2& u, LightSample* out)
             const double cosMax = std::sqrt(std::max(0.0, 1 - sin2Max));
             const ShadingFrame frame(toCentre / d);
             const glm::vec3 w = frame.toWorld(uniformCone(u, cosMax));
-            // The nearer intersection with the sphere (or the tangent point).
-            const float b = glm::dot(toCentre, w);
-            const float disc = std::max(0.0f, r2 - (d2 - b * b));
-            const float t = b - std::sqrt(disc);
-            q = p + t * w;
+            // The nearer intersection with the sphere (or the tangent point), in double: far
+            // from a small sphere, r^2 - (d^2 - b^2) cancels badly in float.
+            const glm::dvec3 toC(toCentre), wd(w);
+            const double b = glm::dot(toC, wd);
+            const double disc = std::max(0.0, static_cast<double>(r2) - (glm::dot(toC, toC) - b * b));
+            const double t = b - std::sqrt(disc);
+            q = glm::vec3(glm::dvec3(p) + t * wd);
             n = glm::normalize(q - centre_);
             if (flip_) n = -n;
             out->wi = w;
@@ -408,6 +420,19 @@ bool AreaLight::sample(const glm::vec3& p, const glm::vec2& u, LightSample* out)
         const glm::vec3* p3 = &positions_[3 * static_cast<size_t>(t)];
         q = b.x * p3[0] + b.y * p3[1] + (1 - b.x - b.y) * p3[2];
         n = glm::normalize(glm::cross(p3[1] - p3[0], p3[2] - p3[0]));
+        if (sphere_) {
+            // A tessellated sphere (partial, or under a non-uniform scale) that rays meet on its
+            // exact surface: the sample moves out radially onto that surface, or its own
+            // surface would shadow it.
+            const glm::dvec3 local = transformPoint(sphere_->worldToObject, glm::dvec3(q));
+            const double len = glm::length(local);
+            if (len > 0) {
+                const glm::dvec3 onSurface = local * (sphere_->radius / len);
+                q = glm::vec3(transformPoint(sphere_->objectToWorld, onSurface));
+                glm::vec3 exact(glm::normalize(transformNormal(sphere_->worldToObject, onSurface)));
+                n = glm::dot(exact, n) < 0 ? -exact : exact;
+            }
+        }
     }
     const glm::vec3 d = q - p;
     const float d2 = glm::dot(d, d);
@@ -456,11 +481,11 @@ AreaLightParams areaLightParams(const LightDesc& desc, Diagnostics& diag) {
     }
     checkParameters(desc.params, *info, desc.location, diag);
     PluginParams p(desc.params, *info, desc.location);
-    warnUnsimulated(p, diag, desc.type, {"filename"});
+    warnUnsimulated(p, diag, desc.type, {"filename", "power"});
     out.radiance = spectrumOr(p, "L", RGB(1.0f), desc.baseDirectory) *
-                   static_cast<float>(p.getFloat("scale"));
+                   spectrumOr(p, "scale", RGB(1.0f), desc.baseDirectory);
     out.twoSided = p.getBool("twosided");
-    out.samples = std::max(1, p.getInt("nsamples"));
+    out.samples = sampleCountOf(p);
     if (out.radiance.r < 0 || out.radiance.g < 0 || out.radiance.b < 0)
         p.fail("L", "area light: 'L' must not be negative");
     return out;
@@ -479,7 +504,7 @@ std::vector<std::unique_ptr<Light>> createLights(const SceneDescription& scene,
         }
         checkParameters(desc.params, *info, desc.location, diag);
         PluginParams p(desc.params, *info, desc.location);
-        const float scale = static_cast<float>(p.getFloat("scale"));
+        const RGB scale = spectrumOr(p, "scale", RGB(1.0f), desc.baseDirectory);
         const Mat4& toWorld = desc.lightToWorld;
         if (!isFinite(toWorld))
             throwSceneError(desc.location, "the transform of light '" + desc.type +
@@ -497,7 +522,7 @@ std::vector<std::unique_ptr<Light>> createLights(const SceneDescription& scene,
                 const glm::dvec3 axis = transformVector(toWorld, to - from);
                 if (!(glm::length(axis) > 0))
                     p.fail("to", "spot light: 'from' and 'to' must differ");
-                const double cone = p.getFloat("coneangle"), delta = p.getFloat("conedelta");
+                const double cone = p.getFloat("coneangle"), delta = p.getFloat("conedeltaangle");
                 if (!(cone > 0 && cone <= 180))
                     p.fail("coneangle", "spot light: 'coneangle' must be in (0, 180] degrees");
                 const float cosTotal = static_cast<float>(std::cos(cone * M_PI / 180));
@@ -539,7 +564,7 @@ std::vector<std::unique_ptr<Light>> createLights(const SceneDescription& scene,
             light = std::make_unique<InfiniteLight>(
                 spectrumOr(p, "L", RGB(1.0f), desc.baseDirectory) * scale, toWorld,
                 std::move(image));
-            light->setSampleCount(p.getInt("nsamples"));
+            light->setSampleCount(sampleCountOf(p));
         }
         lights.push_back(std::move(light));
     }

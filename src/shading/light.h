@@ -64,8 +64,13 @@ class AreaLight final : public Light {
     // Emission over a triangle mesh; flip reverses the surface normal (ReverseOrientation,
     // or a handedness-swapping transform). Returns false if its area is 0.
     bool bindMesh(const TriangleMesh& mesh, bool flip);
-    // Emission over an analytic full sphere or a disk (sampled exactly).
+    // Emission over an analytic full sphere or a disk (sampled exactly). False if the quadric
+    // cannot be sampled exactly (a partial sphere, a non-uniform scale): bind its tessellation
+    // with bindMesh, after projectOnto(quadric) so that samples lie on the exact surface.
     bool bindQuadric(const Quadric& quadric, bool flip);
+    void projectOnto(const Quadric& quadric) {
+        if (quadric.kind == Quadric::Kind::Sphere) sphere_ = &quadric;
+    }
 
     bool sample(const glm::vec3& p, const glm::vec2& u, LightSample* out) const override;
     float pdfHit(const glm::vec3& p, const glm::vec3& q, const glm::vec3& n) const override;
@@ -88,6 +93,7 @@ class AreaLight final : public Light {
     glm::vec3 centre_{0.0f};
     float radius_ = 0, innerRadius_ = 0, phiMax_ = 0;
     ShadingFrame diskFrame_;
+    const Quadric* sphere_ = nullptr;  // tessellated sphere whose exact surface samples lie on
 };
 
 // Builds the non-area lights of the description (LightSource), each with its parameters

@@ -12,6 +12,12 @@ float roughnessToAlphaV2(float roughness) {
     return std::sqrt(2.0f / (1.0f / r + 2.0f));
 }
 
+float roughnessToAlphaV3(float roughness) {
+    const float x = std::log(std::max(roughness, 1e-3f));
+    return 1.62142f + 0.819955f * x + 0.1734f * x * x + 0.0171201f * x * x * x +
+           0.000640711f * x * x * x * x;
+}
+
 namespace {
 
 PluginInfo materialInfo(std::string name, std::string summary, std::vector<ParamSpec> params) {
@@ -47,7 +53,8 @@ const PluginInfo& plasticInfo() {
          {"spectrum texture", "Ks", "0.25", "glossy reflectance"},
          {"float texture", "roughness", "0.1", "gloss roughness"},
          {"bool", "remaproughness", "true",
-          "map roughness to alpha as pbrt-v2 (sqrt(2 / (1/r + 2))); false: alpha = roughness"}});
+          "map roughness to alpha: pbrt-v2 scenes sqrt(2 / (1/r + 2)), pbrt-v3 scenes v3's "
+          "polynomial in ln r; false: alpha = roughness"}});
     return kInfo;
 }
 const PluginInfo& coatedDiffuseInfo() {
@@ -117,7 +124,8 @@ const PluginInfo& conductorInfo() {
         {{"spectrum texture", "eta", "metal-Cu-eta", "real index (default: copper)"},
          {"spectrum texture", "k", "metal-Cu-k", "absorption (default: copper)"},
          {"spectrum texture", "reflectance", "",
-          "if given, the Fresnel term is Schlick's from this reflectance (eta and k unused)"},
+          "if given, the conductor of this normal-incidence reflectance (eta 1, k = 2 sqrt(r) / "
+          "sqrt(1 - r), as pbrt-v4; eta and k unused)"},
          {"float texture", "roughness", "0", "roughness"},
          {"float texture", "uroughness", "", "roughness in u (the mean of u and v is used)"},
          {"float texture", "vroughness", "", "roughness in v"},
@@ -162,9 +170,12 @@ class MatteMaterial final : public Material {
 class PlasticMaterial final : public Material {
   public:
     // alphaOf maps the roughness texture's value to a Trowbridge-Reitz alpha.
-    PlasticMaterial(RGBTex kd, RGBTex ks, FloatTex roughness, float (*alphaOf)(float))
+    // eta: the gloss's Fresnel index. pbrt-v2/v3's plastic builds FresnelDielectric(1.5, 1),
+    // from inside the coating out: eta 1/1.5, total reflection past 41.8 degrees at the
+    // microfacet, which is what its highlights look like; coateddiffuse uses 1.5.
+    PlasticMaterial(RGBTex kd, RGBTex ks, FloatTex roughness, float (*alphaOf)(float), float eta)
         : kd_(std::move(kd)), ks_(std::move(ks)), roughness_(std::move(roughness)),
-          alphaOf_(alphaOf) {}
+          alphaOf_(alphaOf), eta_(eta) {}
     BSDF bsdf(const TextureContext& at, const glm::vec3& ns, const glm::vec3& ng) const override {
         BSDF b(ns, ng);
         Lobe diffuse;
@@ -173,7 +184,7 @@ class PlasticMaterial final : public Material {
         Lobe gloss;
         gloss.kind = Lobe::Kind::MicrofacetDielectric;
         gloss.color = clamp01(ks_->evaluate(at));
-        gloss.eta = RGB(1.5f);
+        gloss.eta = RGB(eta_);
         gloss.alpha = std::max(alphaOf_(roughness_->evaluate(at)), 1e-3f);
         if (!isBlack(gloss.color)) b.add(gloss);
         return b;
@@ -183,6 +194,7 @@ class PlasticMaterial final : public Material {
     RGBTex kd_, ks_;
     FloatTex roughness_;
     float (*alphaOf_)(float);
+    float eta_;
 };
 
 class MirrorMaterial final : public Material {
@@ -232,12 +244,11 @@ class MetalMaterial final : public Material {
         Lobe lobe;
         lobe.color = RGB(1.0f);
         if (reflectance_) {
-            // Schlick-like: the conductor whose normal-incidence reflectance is r (k = 0,
-            // eta from r = ((eta - 1) / (eta + 1))^2).
-            const RGB r = glm::clamp(reflectance_->evaluate(at), RGB(0.0f), RGB(0.999f));
-            const RGB s = glm::sqrt(r);
-            lobe.eta = (RGB(1.0f) + s) / (RGB(1.0f) - s);
-            lobe.k = RGB(0.0f);
+            // pbrt-v4: eta = 1 and k = 2 sqrt(r) / sqrt(1 - r), the conductor whose
+            // normal-incidence reflectance is r.
+            const RGB r = glm::clamp(reflectance_->evaluate(at), RGB(0.0f), RGB(0.9999f));
+            lobe.eta = RGB(1.0f);
+            lobe.k = 2.0f * glm::sqrt(r) / glm::sqrt(RGB(1.0f) - r);
         } else {
             lobe.eta = glm::max(eta_->evaluate(at), RGB(1e-3f));
             lobe.k = glm::max(k_->evaluate(at), RGB(0.0f));
@@ -268,6 +279,7 @@ class PassThroughMaterial final : public Material {
 };
 
 float alphaV2(float r) { return roughnessToAlphaV2(r); }
+float alphaV3(float r) { return roughnessToAlphaV3(r); }
 float alphaV4(float r) { return std::sqrt(std::max(r, 0.0f)); }
 float alphaRaw(float r) { return r; }
 
@@ -333,7 +345,8 @@ std::unique_ptr<Material> defaultMaterial() {
 }
 
 std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const TextureLibrary& textures,
-                                         Diagnostics& diag) {
+                                         Diagnostics& diag, int pbrtVersion) {
+    float (*alphaV2orV3)(float) = pbrtVersion == 3 ? alphaV3 : alphaV2;
     const std::string& type = desc.type;
     if (type.empty() || type == "none" || type == "interface") {
         desc.params.markAllUsed();
@@ -394,7 +407,9 @@ std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const Texture
     if (type == "diffuse") return std::make_unique<MatteMaterial>(rgb("reflectance"), nullptr);
     if (type == "plastic")
         return std::make_unique<PlasticMaterial>(rgb("Kd"), rgb("Ks"), flt("roughness"),
-                                                 p.getBool("remaproughness") ? alphaV2 : alphaRaw);
+                                                 p.getBool("remaproughness") ? alphaV2orV3
+                                                                             : alphaRaw,
+                                                 1 / 1.5f);
     if (type == "coateddiffuse") {
         diag.warningOnce("material-approx:coateddiffuse", desc.location,
                          "material 'coateddiffuse' is approximated by 'plastic' (Kd = "
@@ -402,7 +417,8 @@ std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const Texture
         if (p.has("eta")) raw.markUsed("eta");
         return std::make_unique<PlasticMaterial>(
             rgb("reflectance"), std::make_shared<ConstantTexture<RGB>>(RGB(1.0f)),
-            roughnessOf(p, textures, raw, 0.0f), p.getBool("remaproughness") ? alphaV4 : alphaRaw);
+            roughnessOf(p, textures, raw, 0.0f), p.getBool("remaproughness") ? alphaV4 : alphaRaw,
+            1.5f);
     }
     if (type == "mirror") return std::make_unique<MirrorMaterial>(rgb("Kr"));
     if (type == "glass" || type == "dielectric") {
@@ -440,7 +456,7 @@ std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const Texture
         raw.markUsed("k");
     }
     const bool remap = p.getBool("remaproughness");
-    float (*alphaOf)(float) = remap ? (type == "metal" ? alphaV2 : alphaV4) : alphaRaw;
+    float (*alphaOf)(float) = remap ? (type == "metal" ? alphaV2orV3 : alphaV4) : alphaRaw;
     return std::make_unique<MetalMaterial>(rgb("eta"), rgb("k"), reflectance,
                                            roughnessOf(p, textures, raw, floatDefaultOf(*info, "roughness")),
                                            alphaOf);

@@ -34,16 +34,20 @@ class Material {
 // Builds a material from its description. Unknown and unsimulated types give matte (Kd or
 // reflectance if given, else 0.5) with one warning per type; coateddiffuse gives plastic with
 // one warning.
+// pbrtVersion (guessPbrtVersion) picks pbrt-v2's or v3's roughness remapping.
 std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const TextureLibrary& textures,
-                                         Diagnostics& diagnostics);
+                                         Diagnostics& diagnostics, int pbrtVersion = 2);
 // pbrt's default material (matte, Kd 0.5).
 std::unique_ptr<Material> defaultMaterial();
 
 const std::vector<const PluginInfo*>& materialTables();
 
-// pbrt-v2/v3 roughness (a Blinn exponent's inverse) to a Trowbridge-Reitz alpha: the
-// Beckmann-Blinn equivalence alpha = sqrt(2 / (1/r + 2)), used for every roughness that is
-// "remapped"; pbrt-v4's remapping is alpha = sqrt(r).
+// pbrt-v2 roughness (a Blinn exponent's inverse) to a Trowbridge-Reitz alpha: the
+// Beckmann-Blinn equivalence alpha = sqrt(2 / (1/r + 2)); pbrt-v4's remapping is
+// alpha = sqrt(r).
 float roughnessToAlphaV2(float roughness);
+// pbrt-v3's remapping (its TrowbridgeReitzDistribution::RoughnessToAlpha, a polynomial in
+// ln r).
+float roughnessToAlphaV3(float roughness);
 
 }  // namespace pbrt

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "core/loader.h"
 #include "core/transform.h"
 
 namespace pbrt {
@@ -15,8 +16,9 @@ ShadingScene::ShadingScene(const SceneDescription& d, Diagnostics& diag,
     default_ = defaultMaterial();
     if (withMaterialsAndLights) {
         textures_ = std::make_unique<TextureLibrary>(d, diag);
+        const int version = guessPbrtVersion(d);
         for (const MaterialDesc& m : d.materials)
-            materials_.push_back(createMaterial(m, *textures_, diag));
+            materials_.push_back(createMaterial(m, *textures_, diag, version));
         ownedLights_ = createLights(d, diag);
         for (const LightDesc& a : d.areaLights)
             areaLightParams_.push_back(areaLightParams(a, diag));
@@ -39,6 +41,7 @@ ShadingScene::ShadingScene(const SceneDescription& d, Diagnostics& diag,
         instanceToWorld_.push_back(i.instanceToWorld);
     }
     for (const auto& light : ownedLights_) lights_.push_back(light.get());
+    for (const auto& m : materials_) hasPassThrough_ = hasPassThrough_ || m->passThrough();
 }
 
 void ShadingScene::bind(const Geometry& geometry, Diagnostics& diag) {
@@ -92,6 +95,7 @@ void ShadingScene::bind(const Geometry& geometry, Diagnostics& diag) {
         if (mesh.analytic >= 0) {
             const Quadric& q = geometry.quadrics[static_cast<size_t>(mesh.analytic)];
             bound = light->bindQuadric(q, b->reverseOrientation);
+            if (!bound) light->projectOnto(q);
         }
         if (!bound) bound = light->bindMesh(mesh, meshFlip_[i]);
         if (!bound) {
@@ -140,10 +144,15 @@ bool ShadingScene::unoccluded(const Scene& scene, const SurfacePoint& from,
         r.tMax = distance * (1 - 1e-4f) - offsetFor(light.point);
         if (!(r.tMax > 0)) return true;
     }
-    uint8_t blocked = 0;
-    scene.accelerator().occluded(&r, 1, &blocked);
-    ++*rays;
-    return blocked == 0;
+    if (!hasPassThrough_) {
+        uint8_t blocked = 0;
+        scene.accelerator().occluded(&r, 1, &blocked);
+        ++*rays;
+        return blocked == 0;
+    }
+    // Interfaces ("interface", "none") do not block light: look for a real surface instead.
+    SurfacePoint hit;
+    return !intersect(scene, r, &hit, rays);
 }
 
 RGB ShadingScene::escaped(const glm::vec3& w) const {
@@ -166,8 +175,17 @@ bool ShadingScene::intersect(const Scene& scene, Ray ray, SurfacePoint* out,
         int meshIndex = hit.mesh;
         if (hit.quadric >= 0) {
             const Quadric& q = g.quadrics[static_cast<size_t>(hit.quadric)];
-            const glm::dvec3 p = o + static_cast<double>(hit.t) * d;
-            const glm::dvec3 local = transformPoint(q.worldToObject, p);
+            glm::dvec3 p = o + static_cast<double>(hit.t) * d;
+            glm::dvec3 local = transformPoint(q.worldToObject, p);
+            // Back onto the exact surface: o + t d carries the error of t times the distance,
+            // which the spawn offset would not cover for a small shape seen from afar.
+            if (q.kind == Quadric::Kind::Sphere) {
+                const double len = glm::length(local);
+                if (len > 0) local *= q.radius / len;
+            } else {
+                local.z = q.height;
+            }
+            p = transformPoint(q.objectToWorld, local);
             glm::dvec3 nLocal(0, 0, 1);
             const double phiRaw = std::atan2(local.y, local.x);
             const double phi = phiRaw < 0 ? phiRaw + 2 * M_PI : phiRaw;
@@ -240,8 +258,14 @@ bool ShadingScene::intersect(const Scene& scene, Ray ray, SurfacePoint* out,
         sp.material = m < meshMaterial_.size() ? meshMaterial_[m] : default_.get();
         sp.areaLight = m < meshLight_.size() ? meshLight_[m] : nullptr;
         if (!sp.material->passThrough()) return true;
-        // An interface between media: no surface here; continue beyond it.
+        // An interface between media: no surface here; continue beyond it, as far as the ray
+        // had left to go.
+        const float left = ray.tMax < kRayUnbounded ? ray.tMax - hit.t : kRayUnbounded;
         ray = spawn(sp, ray.direction);
+        if (left < kRayUnbounded) {
+            if (!(left > 0)) return false;
+            ray.tMax = left;
+        }
     }
     return false;
 }

@@ -85,6 +85,7 @@ class ShadingScene {
     std::vector<bool> meshFlip_;
     std::vector<bool> quadricFlip_;
     float sceneScale_ = 1;
+    bool hasPassThrough_ = false;  // some material is an interface: shadow rays look past it
 };
 
 }  // namespace pbrt

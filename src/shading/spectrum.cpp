@@ -69,7 +69,9 @@ std::optional<RGB> namedSpectrum(const std::string& name) {
 
 namespace {
 
-RGB blackbodyRGB(double kelvin) {
+// Planck's law, normalized as pbrt does: pbrt-v2/v3 divide by the spectrum's peak (Wien's
+// displacement law), pbrt-v4 scales to luminance 1.
+RGB blackbodyRGB(double kelvin, bool unitLuminance) {
     auto planck = [&](double nm) {
         const double c = 299792458.0, h = 6.62606957e-34, kb = 1.3806488e-23;
         const double l = nm * 1e-9;
@@ -81,8 +83,12 @@ RGB blackbodyRGB(double kelvin) {
         value.push_back(planck(l));
     }
     RGB c = sampledSpectrumToRGB(lambda, value);
-    const float m = maxComponent(c);
-    return m > 0 ? c / m : RGB(0.0f);
+    if (unitLuminance) {
+        const float y = luminance(c);
+        return y > 0 ? c / y : RGB(0.0f);
+    }
+    const double peak = planck(2.8977721e-3 / kelvin * 1e9);
+    return peak > 0 ? c / static_cast<float>(peak) : RGB(0.0f);
 }
 
 RGB readSpectrumFile(const Param& param, const std::string& file, const std::string& baseDir) {
@@ -144,7 +150,8 @@ RGB spectrumParameter(const Param& param, const std::string& baseDirectory) {
                 throwSceneError(param.location, "'" + param.declaration() +
                                                     "' needs a positive temperature in kelvin "
                                                     "(and, pbrt-v2/v3, a scale)");
-            return finite(blackbodyRGB(v[0]) * static_cast<float>(v.size() == 2 ? v[1] : 1.0));
+            if (v.size() == 2) return finite(blackbodyRGB(v[0], false) * static_cast<float>(v[1]));
+            return finite(blackbodyRGB(v[0], true));
         }
         case ParamType::Spectrum: {
             if (!param.strings.empty()) {
@@ -164,6 +171,14 @@ RGB spectrumParameter(const Param& param, const std::string& baseDirectory) {
                                                     "': wavelengths must increase");
             return finite(sampledSpectrumToRGB(lambda, value));
         }
+        case ParamType::Float:
+        case ParamType::Integer:
+            // A grey value (pbrt-v4 writes scales as floats).
+            if (v.size() != 1)
+                throwSceneError(param.location,
+                                "'" + param.declaration() + "' needs 1 value, got " +
+                                    std::to_string(v.size()));
+            return finite(RGB(static_cast<float>(v[0])));
         default:
             throwSceneError(param.location,
                             "'" + param.declaration() + "' is not a colour or spectrum");

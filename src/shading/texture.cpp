@@ -62,7 +62,9 @@ const PluginInfo& checkerboardInfo() {
 
 const PluginInfo& imagemapInfo() {
     static const PluginInfo kInfo = textureInfo(
-        "imagemap", "An OpenEXR image, bilinearly interpolated ((0,0) = lower-left corner).",
+        "imagemap",
+        "An OpenEXR image, bilinearly interpolated ((s,t) = (0,0) is the lower-left corner; "
+        "in pbrt-v2 scenes, as pbrt-v2, the upper-left).",
         withMapping({{"string", "filename", "", "the image (OpenEXR)", true},
                      {"string", "wrap", "repeat", "outside [0,1]: 'repeat', 'black' or 'clamp'"},
                      {"float", "scale", "1", "multiplies the texels"},
@@ -177,7 +179,7 @@ const std::vector<const PluginInfo*>& textureTables() {
 RGB ImageMap::lookup(const glm::vec2& st) const {
     // Texel centres at (i + 0.5) / width; t = 1 is the first (top) row.
     const float x = st.x * static_cast<float>(width) - 0.5f;
-    const float y = (1.0f - st.y) * static_cast<float>(height) - 0.5f;
+    const float y = (topRowAtT0 ? st.y : 1.0f - st.y) * static_cast<float>(height) - 0.5f;
     const float fx = std::floor(x), fy = std::floor(y);
     const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
     const float ax = x - fx, ay = y - fy;
@@ -202,6 +204,7 @@ RGB ImageMap::lookup(const glm::vec2& st) const {
 }
 
 TextureLibrary::TextureLibrary(const SceneDescription& scene, Diagnostics& diag) {
+    const bool topRowAtT0 = guessPbrtVersion(scene) == 2;
     std::map<std::string, std::shared_ptr<const ImageMap>> images;  // shared by path
     for (const TextureDesc& t : scene.textures) {
         const bool isFloat = t.valueType == "float";
@@ -285,6 +288,7 @@ TextureLibrary::TextureLibrary(const SceneDescription& scene, Diagnostics& diag)
                     out = std::make_shared<ConstantTexture<T>>(T(1.0f));
                 } else {
                     const std::string key = path.string() + "|" + wrapName;
+                    // (topRowAtT0 is the same for the whole scene, so not part of the key.)
                     std::shared_ptr<const ImageMap>& image = images[key];
                     if (!image) {
                         RGBImage read;
@@ -299,6 +303,7 @@ TextureLibrary::TextureLibrary(const SceneDescription& scene, Diagnostics& diag)
                         map->height = read.height;
                         map->texels = std::move(read.pixels);
                         map->wrap = wrap;
+                        map->topRowAtT0 = topRowAtT0;
                         for (RGB& c : map->texels)
                             if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b))
                                 c = RGB(0.0f);

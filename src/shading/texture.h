@@ -50,19 +50,22 @@ struct UVMapping {
     glm::vec2 map(const glm::vec2& uv) const { return {su * uv.x + du, sv * uv.y + dv}; }
 };
 
-// An RGB image sampled bilinearly; (s, t) = (0, 0) is the lower-left corner (pbrt's
-// convention: t = 1 is the top row of the file).
+// An RGB image sampled bilinearly. pbrt-v3/v4: (s, t) = (0, 0) is the lower-left corner
+// (t = 1 is the top row of the file); pbrt-v2 did not flip t, so in pbrt-v2 scenes t = 0 is the
+// top row (topRowAtT0).
 struct ImageMap {
     enum class Wrap { Repeat, Black, Clamp };
     int width = 0, height = 0;
     std::vector<RGB> texels;  // top row first
     Wrap wrap = Wrap::Repeat;
+    bool topRowAtT0 = false;
     RGB lookup(const glm::vec2& st) const;
 };
 
 class TextureLibrary {
   public:
     // Builds every texture of the description, in file order (a texture may use earlier ones).
+    // Image maps follow the orientation of the scene's pbrt version (guessPbrtVersion).
     TextureLibrary(const SceneDescription& scene, Diagnostics& diagnostics);
 
     // The texture or value a material parameter names: "texture Kd" "name", a value, or the

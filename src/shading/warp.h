@@ -87,6 +87,7 @@ inline glm::vec2 uniformTriangle(const glm::vec2& u) {
 // Veach's power heuristic (beta = 2) for one sample from each of two strategies.
 inline float powerHeuristic(float pdfA, float pdfB) {
     const float a = pdfA * pdfA, b = pdfB * pdfB;
+    if (std::isinf(a)) return std::isinf(b) ? 0.5f : 1.0f;  // a density past 1.8e19
     return a + b > 0 ? a / (a + b) : 0.0f;
 }
 

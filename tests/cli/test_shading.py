@@ -150,6 +150,29 @@ class RealScenes(unittest.TestCase):
             centre = rows[24][24 * 3:24 * 3 + 3]
             self.assertGreater(centre[0], 100)  # red sphere, lit head-on
             self.assertEqual(centre[1], 0)
+            # pbrt-v3/v4 scenes default to path tracing, as their pbrt does.
+            r, _, stats = render(os.path.join(SHARED, "pbrt-v4/killeroos/killeroo-simple.pbrt"), d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("path", stats["plugins_loaded"])
+            # A vismap run keeps the visibility default whatever lights the scene has, and an
+            # unknown integrator name is an error there, not a silent stand-in.
+            with open(scene, "w") as f:
+                f.write('Film "hemicube_vismap" "string filename" "%s/m.vismap" '
+                        '"integer xresolution" 8 "integer yresolution" 8\n'
+                        'Sampler "hemicube_sampler"\nCamera "hemicube_camera"\n'
+                        'WorldBegin\nLightSource "point"\nShape "sphere"\nWorldEnd\n' % d)
+            stats_file = os.path.join(d, "v.json")
+            r = subprocess.run([PBRT, "--quiet", "--stats", stats_file, scene],
+                               capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(stats_file) as f:
+                self.assertIn("visibility", json.load(f)["plugins_loaded"])
+            text = open(scene).read().replace("WorldBegin", 'SurfaceIntegrator "visiblity"\nWorldBegin')
+            with open(scene, "w") as f:
+                f.write(text)
+            r = subprocess.run([PBRT, "--quiet", scene], capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 1, r.stderr)
+            self.assertIn("did you mean 'visibility'", r.stderr)
 
 
 class ImageTool(unittest.TestCase):

@@ -137,7 +137,7 @@ TEST(ShadingRender, ClosedEmittingSphereDirectLightingIsOneBounce) {
 // A convex sphere lit by a point light and a black spherical area light, nothing else: no
 // light can arrive by more than one bounce, so path tracing equals direct lighting.
 std::string noIndirect(const std::string& integrator) {
-    return camera("LookAt 0 0 -6  0 0 0  0 1 0", 24, 64) + "SurfaceIntegrator \"" + integrator +
+    return camera("LookAt 0 0 -6  0 0 0  0 1 0", 24, 256) + "SurfaceIntegrator \"" + integrator +
            "\"\nWorldBegin\n"
            "LightSource \"point\" \"rgb I\" [40 30 20] \"point3 from\" [-3 3 -3]\n"
            "AttributeBegin\n"
@@ -156,7 +156,7 @@ TEST(ShadingRender, DirectLightingAgreesWithPathWithoutIndirectLight) {
     const Rendered direct = render(noIndirect("directlighting"), "noindirect_direct");
     const Rendered path = render(noIndirect("path"), "noindirect_path");
     ASSERT_EQ(direct.image.pixels.size(), path.image.pixels.size());
-    // Means agree to 1%; pixels agree within the noise of 64 samples.
+    // Means agree to 1%; pixels agree within the noise of 256 samples.
     const Summary a = summarize(direct.image), b = summarize(path.image);
     EXPECT_GT(a.mean, 0.05);
     EXPECT_NEAR(a.mean, b.mean, 0.01 * a.mean);

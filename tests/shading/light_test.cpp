@@ -607,7 +607,7 @@ TEST(SpotLight, ConeAndFalloff) {
     d.params.add(test::point3Param("from", 0, 0, 0));
     d.params.add(test::point3Param("to", 0, 0, 1));
     d.params.add(test::floatParam("coneangle", 30));
-    d.params.add(test::floatParam("conedelta", 10));
+    d.params.add(test::floatParam("conedeltaangle", 10));
     d.params.add(test::rgbParam("I", 8, 8, 8));
     std::unique_ptr<Light> light = createOne(d, diag);
     ASSERT_TRUE(light);

@@ -83,11 +83,13 @@ Lobe lambertLobe(const RGB& kd) {
     return l;
 }
 
-Lobe glossLobe(const RGB& ks, float alpha) {
+// plastic's gloss: pbrt-v2/v3 build FresnelDielectric(1.5, 1), so its index is 1/1.5;
+// coateddiffuse's coating is 1.5.
+Lobe glossLobe(const RGB& ks, float alpha, float eta = 1 / 1.5f) {
     Lobe l;
     l.kind = Lobe::Kind::MicrofacetDielectric;
     l.color = ks;
-    l.eta = RGB(1.5f);
+    l.eta = RGB(eta);
     l.alpha = alpha;
     return l;
 }
@@ -168,10 +170,10 @@ TEST(Material, PlasticAndCoatedDiffuse) {
                 "plastic defaults");
     // coateddiffuse: plastic with Kd = reflectance, Ks = 1, alpha = sqrt(roughness).
     expectSameF(bsdfOf(*b->materials[3]),
-                manual({lambertLobe(RGB(0.6f, 0.5f, 0.4f)), glossLobe(RGB(1.0f), 0.2f)}),
+                manual({lambertLobe(RGB(0.6f, 0.5f, 0.4f)), glossLobe(RGB(1.0f), 0.2f, 1.5f)}),
                 "coateddiffuse");
     expectSameF(bsdfOf(*b->materials[4]),
-                manual({lambertLobe(RGB(0.1f)), glossLobe(RGB(1.0f), std::sqrt(0.05f))}),
+                manual({lambertLobe(RGB(0.1f)), glossLobe(RGB(1.0f), std::sqrt(0.05f), 1.5f)}),
                 "coateddiffuse, mean of u and v roughness");
     // One warning for coateddiffuse however many there are.
     EXPECT_EQ(b->diag.count(), 1u);

@@ -63,22 +63,38 @@ TEST(Spectrum, Parameters) {
 
 TEST(Spectrum, Blackbody) {
     const std::string dir;
+    // pbrt-v4 (one value): normalized to luminance 1; hotter is bluer.
     for (double kelvin : {2000.0, 3000.0, 5500.0, 6500.0, 10000.0}) {
         const RGB c = spectrumParameter(numberParam(ParamType::Blackbody, "L", {kelvin}), dir);
-        EXPECT_NEAR(maxComponent(c), 1.0f, 1e-6f) << kelvin;
+        EXPECT_NEAR(luminance(c), 1.0f, 1e-5f) << kelvin;
         EXPECT_GT(c.b, 0.0f) << kelvin;
     }
     const RGB warm = spectrumParameter(numberParam(ParamType::Blackbody, "L", {3000}), dir);
-    EXPECT_FLOAT_EQ(warm.r, 1.0f);
     EXPECT_LT(warm.b, warm.g);
     EXPECT_LT(warm.g, warm.r);
     const RGB hot = spectrumParameter(numberParam(ParamType::Blackbody, "L", {15000}), dir);
-    EXPECT_FLOAT_EQ(hot.b, 1.0f);
     EXPECT_LT(hot.r, hot.g);
-    // pbrt-v2/v3: (temperature, scale).
+    EXPECT_LT(hot.g, hot.b);
+    // pbrt-v2/v3 (temperature, scale): divided by the spectral peak, so no band average
+    // exceeds the scale, and the band holding the peak (red at 3000 K: 966 nm is past it, so
+    // the red band, nearest the peak, is largest) comes close.
+    const RGB peak = spectrumParameter(numberParam(ParamType::Blackbody, "L", {3000, 1}), dir);
+    EXPECT_LE(maxComponent(peak), 1.0f);
+    EXPECT_GT(peak.r, 0.5f);
+    EXPECT_NEAR(peak.g / peak.r, warm.g / warm.r, 1e-5f);  // the same colour, scaled
     const RGB scaled = spectrumParameter(numberParam(ParamType::Blackbody, "L", {3000, 2.5}), dir);
-    EXPECT_NEAR(maxComponent(scaled), 2.5f, 1e-5f);
-    EXPECT_NEAR(scaled.g, 2.5f * warm.g, 1e-5f);
+    EXPECT_NEAR(scaled.r, 2.5f * peak.r, 1e-5f);
+    EXPECT_NEAR(scaled.g, 2.5f * peak.g, 1e-5f);
+    // At 5000 K the peak (580 nm) lies in the green band: that band's average is near 1.
+    const RGB mid = spectrumParameter(numberParam(ParamType::Blackbody, "L", {5000, 1}), dir);
+    EXPECT_GT(mid.g, 0.95f);
+    EXPECT_LE(mid.g, 1.0f);
+}
+
+TEST(Spectrum, AFloatIsGrey) {
+    // pbrt-v4 writes light scales as floats; a float where a spectrum goes is grey.
+    const RGB c = spectrumParameter(numberParam(ParamType::Float, "scale", {2.5}), "");
+    EXPECT_EQ(c, RGB(2.5f));
 }
 
 TEST(Spectrum, NamedAndFiles) {
@@ -129,7 +145,7 @@ TEST(Spectrum, ErrorsAtTheParameter) {
         located(numberParam(ParamType::Spectrum, "Kd", {400, 1, 500})),
         located(numberParam(ParamType::Spectrum, "Kd", {500, 1, 400, 1})),
         located(numberParam(ParamType::RGB, "Kd", {1, INFINITY, 0})),
-        located(numberParam(ParamType::Float, "Kd", {1})),
+        located(numberParam(ParamType::Float, "Kd", {1, 2})),
         located(test::stringParam("Kd", "red")),
     };
     for (const Param& p : bad) {

@@ -116,6 +116,17 @@ std::string write2x2(const std::string& name) {
     return path;
 }
 
+TEST(Texture, ImageMapsInPbrtV2ScenesAreNotFlipped) {
+    // pbrt-v2's ImageTexture looks up (s, t) without flipping t: t = 0 is the top row.
+    const std::string path = write2x2("texture_2x2_v2.exr");
+    const SceneDescription s = parse("Texture \"v2\" \"spectrum\" \"imagemap\" \"string filename\" \"" +
+                                     path + "\"\n");
+    CollectedDiagnostics diag;
+    const TextureLibrary lib(s, diag.diagnostics);
+    expectRGB(rgbAt(lib, "v2", {0.25f, 0.25f}), RGB(1, 0, 0), "top-left at t = 0.25");
+    expectRGB(rgbAt(lib, "v2", {0.25f, 0.75f}), RGB(0, 0, 1), "bottom-left at t = 0.75");
+}
+
 TEST(Texture, ImageMapTexelsAndWrapModes) {
     const std::string path = write2x2("texture_2x2.exr");
     const std::string file = "\"string filename\" \"" + path + "\"";
@@ -127,7 +138,9 @@ TEST(Texture, ImageMapTexelsAndWrapModes) {
         "Texture \"inverted\" \"spectrum\" \"imagemap\" " + file + " \"bool invert\" true\n" +
         "Texture \"grey\" \"float\" \"imagemap\" " + file + "\n" +
         "Texture \"mapped\" \"spectrum\" \"imagemap\" " + file +
-        " \"float uscale\" 0.5 \"float udelta\" 0.5\n");
+        " \"float uscale\" 0.5 \"float udelta\" 0.5\n" +
+        // A pbrt-v4 name makes this a v4 scene (pbrt-v3/v4 orientation).
+        "Material \"diffuse\"\n");
     CollectedDiagnostics diag;
     const TextureLibrary lib(s, diag.diagnostics);
     const RGB red(1, 0, 0), green(0, 1, 0), blue(0, 0, 1), white(1.0f);

@@ -1,5 +1,5 @@
 // Surface integrator "ambientocclusion": at the first surface a camera ray hits, the
-// cosine-weighted fraction of the hemisphere (about the shading normal, on the viewer's side)
+// cosine-weighted fraction of the hemisphere (about the geometric normal, on the viewer's side)
 // that is unoccluded within maxdistance. 0 where the ray escapes. No lights or materials are
 // used (pbrt-v3/v4's AOIntegrator).
 // Parameters: see info() below (the table is the only source).
@@ -48,7 +48,8 @@ class AmbientOcclusionIntegrator final : public ShadingIntegrator {
         const ShadingScene& s = shading();
         SurfacePoint hit;
         if (!s.intersect(scene, ray, &hit, rays)) return RGB(0.0f);
-        glm::vec3 n = hit.ns;
+        // About the geometric normal, on the viewer's side (as pbrt-v3/v4).
+        glm::vec3 n = hit.ng;
         if (glm::dot(n, ray.direction) > 0) n = -n;
         const ShadingFrame frame(n);
         float sum = 0;

@@ -15,7 +15,7 @@ class DirectLightingIntegrator final : public ShadingIntegrator {
             "directlighting",
             "Direct lighting with shadows (light and BSDF samples, multiple importance "
             "sampling), plus specular reflection and refraction up to maxdepth.",
-            {{"integer", "maxdepth", "5", "longest chain of specular bounces"},
+            {{"integer", "maxdepth", "5", "specular bounces follow while depth + 1 < maxdepth (pbrt)"},
              {"string", "strategy", "all",
               "'all': every light, each with its nsamples samples; 'one': one light chosen at "
               "random per sample"}},
@@ -58,7 +58,7 @@ class DirectLightingIntegrator final : public ShadingIntegrator {
             if (bsdf.hasNonSpecular())
                 L += beta * (allLights_ ? directFromAllLights(s, scene, hit, bsdf, wo, stream, rays)
                                         : directFromOneLight(s, scene, hit, bsdf, wo, stream, rays));
-            if (!bsdf.hasSpecular() || depth + 1 > maxDepth_) break;
+            if (!bsdf.hasSpecular() || depth + 1 >= maxDepth_) break;  // as pbrt
             // Follow the specular lobe (glass chooses reflection or refraction by Fresnel).
             BSDFSample bs;
             const float uLobe = stream.get1D();

@@ -14,7 +14,7 @@ class WhittedIntegrator final : public ShadingIntegrator {
             "whitted",
             "Whitted ray tracing: one shadow ray per light per hit, specular reflection and "
             "refraction up to maxdepth.",
-            {{"integer", "maxdepth", "5", "longest chain of specular bounces"}},
+            {{"integer", "maxdepth", "5", "specular bounces follow while depth + 1 < maxdepth (pbrt)"}},
             {"shading"},
             {shadingRayQueries()}};
         return kInfo;
@@ -56,7 +56,7 @@ class WhittedIntegrator final : public ShadingIntegrator {
                     if (s.unoccluded(scene, hit, ls, rays)) L += beta * f * ls.radiance / ls.pdf;
                 }
             }
-            if (!bsdf.hasSpecular() || depth + 1 > maxDepth_) break;
+            if (!bsdf.hasSpecular() || depth + 1 >= maxDepth_) break;  // as pbrt
             BSDFSample bs;
             const float uLobe = stream.get1D();
             if (!bsdf.sample(wo, uLobe, stream.get2D(), false, &bs) || !bs.specular) break;
