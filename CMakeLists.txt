@@ -43,6 +43,7 @@ include(cmake/PbrtPlugin.cmake)
 
 add_subdirectory(src/core)
 add_subdirectory(src/shading)
+add_subdirectory(src/prt)
 add_subdirectory(src/plugins)
 add_subdirectory(src/renderers)
 add_subdirectory(src/cmd)

@@ -31,9 +31,9 @@ SCENES = [
      "pbrt-v4 killeroo-simple: v4 syntax (`diffuse`, `coateddiffuse` approximated by plastic, "
      "`rgb` film, `levels`); no integrator named, so `path`, pbrt-v4's default."),
     ("prt-teapot", "pbrt-v2/prt-teapot.pbrt",
-     "pbrt-v2 prt-teapot: the infinite light from grace_latlong.exr, importance-sampled; "
-     "`diffuseprt` renders through `directlighting` (with a warning) until the PRT plugin "
-     "exists."),
+     "pbrt-v2 prt-teapot: `diffuseprt` (order 11 spherical harmonics, per-vertex transfer "
+     "from 14x14 hemicubes) relit by grace_latlong.exr; see prt.md for it against "
+     "`directlighting`."),
     ("bunny", "pbrt-v2/bunny.pbrt",
      "pbrt-v2 bunny: a point light at the camera and a disk area light; its `measured` "
      "material has no .brdf file here, so it is matte (warning)."),

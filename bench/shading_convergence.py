@@ -21,20 +21,21 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.abspath(os.path.join(ROOT, "..", "shared", "scenes"))
 
-# name, scene, sample counts swept, reference count, crop window. The killeroo's light is a
+# name, scene, sample counts swept, reference count, crop window, integrator (None: the
+# scene's; prt-teapot names diffuseprt, and this compares direct lighting). The killeroo's light is a
 # sphere of radius 3 and radiance 2000 seen directly: its few pixels would be all the error
 # (0 or 2000 per sample, whatever the sampler), so the crop leaves it out.
 CASES = [
     ("killeroo-v3 (path)", "pbrt-v3/killeroo-simple.pbrt", [1, 4, 16, 64], 1024,
-     [0.3, 1, 0.25, 1]),
+     [0.3, 1, 0.25, 1], None),
     ("prt-teapot (directlighting, environment map)", "pbrt-v2/prt-teapot.pbrt", [1, 2, 4, 8],
-     64, None),
+     64, None, "directlighting"),
     ("bunny (directlighting, area + point light)", "pbrt-v2/bunny.pbrt", [1, 4, 16, 64], 1024,
-     None),
+     None, None),
 ]
 
 
-def render(pbrt, scene, size, sampler, spp, out, directory, crop, seed=None):
+def render(pbrt, scene, size, sampler, spp, out, directory, crop, integrator, seed=None):
     stats = os.path.join(directory, "stats.json")
     cmd = [pbrt, "--quiet", "--resolution", "%dx%d" % (size, size), "--spp", str(spp),
            "--sampler", sampler, "--outfile", out, "--stats", stats, scene]
@@ -42,6 +43,8 @@ def render(pbrt, scene, size, sampler, spp, out, directory, crop, seed=None):
         cmd[1:1] = ["--seed", str(seed)]
     if crop:
         cmd[1:1] = ["--cropwindow"] + [str(c) for c in crop]
+    if integrator:
+        cmd[1:1] = ["--integrator", integrator]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit("shading_convergence: %s\n%s" % (" ".join(cmd), r.stderr))
@@ -66,20 +69,20 @@ def main():
     size = 64 if args.quick else args.size
     results = []
     with tempfile.TemporaryDirectory() as d:
-        for name, rel, counts, reference_spp, crop in CASES:
+        for name, rel, counts, reference_spp, crop, integrator in CASES:
             scene = os.path.join(SHARED, rel)
             if args.quick:
                 reference_spp //= 4
             reference = os.path.join(d, "reference.exr")
             # Another seed: the reference shares no samples with the renders it judges.
             ref_seconds = render(pbrt, scene, size, "lowdiscrepancy", reference_spp, reference,
-                                 d, crop, seed=7919)
+                                 d, crop, integrator, seed=7919)
             print("%s: reference %d spp in %.1f s" % (name, reference_spp, ref_seconds),
                   file=sys.stderr)
             for sampler in ["random", "lowdiscrepancy"]:
                 for spp in counts:
                     image = os.path.join(d, "image.exr")
-                    seconds = render(pbrt, scene, size, sampler, spp, image, d, crop)
+                    seconds = render(pbrt, scene, size, sampler, spp, image, d, crop, integrator)
                     e = diff(tool, reference, image)
                     results.append(dict(case=name, scene=rel, sampler=sampler, spp=spp,
                                         seconds=seconds, rmse=e["rmse"],

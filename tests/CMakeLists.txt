@@ -80,3 +80,13 @@ add_test(NAME fuzz_short
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --seconds 20 --skip-code 77)
 set_tests_properties(fuzz_short PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77 LABELS fuzz
   ENVIRONMENT "PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
+
+# Precomputed radiance transfer (src/prt): spherical harmonics, Haar wavelets, transfer from
+# vismaps, environment projection and the .prt file.
+file(GLOB prt_test_sources CONFIGURE_DEPENDS prt/*_test.cpp)
+add_executable(prt_tests ${prt_test_sources})
+target_link_libraries(prt_tests PRIVATE pbrt_prt pbrt_shading pbrt_core GTest::gtest GTest::gtest_main)
+target_compile_options(prt_tests PRIVATE ${PBRT_WARNING_FLAGS})
+target_compile_definitions(prt_tests PRIVATE
+  PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}")
+gtest_discover_tests(prt_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)

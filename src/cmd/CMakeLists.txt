@@ -21,3 +21,11 @@ set_target_properties(pbrt-image PROPERTIES
   BUILD_RPATH "$ORIGIN/../lib"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS pbrt-image RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(pbrt-prt pbrt_prt.cpp)
+target_link_libraries(pbrt-prt PRIVATE pbrt_prt)
+target_compile_options(pbrt-prt PRIVATE ${PBRT_WARNING_FLAGS})
+set_target_properties(pbrt-prt PROPERTIES
+  BUILD_RPATH "$ORIGIN/../lib"
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS pbrt-prt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

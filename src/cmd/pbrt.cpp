@@ -51,6 +51,7 @@ options:
   --cropwindow X0 X1 Y0 Y1
                       render only this part of the image (fractions), replacing the film's
   --sampler NAME      the sampler, replacing the scene's (and its parameters: use --spp)
+  --integrator NAME   the surface integrator, replacing the scene's (and its parameters)
   --seed N            the sampler's seed (low-discrepancy samplers): another set of samples
 
 Ctrl-C (SIGINT) or SIGTERM stops a sequence after the frames in flight (exit status 130);
@@ -67,7 +68,7 @@ struct Options {
     int threads = 0;
     int64_t frameBegin = -1, frameEnd = -1;
     int spp = 0, xResolution = 0, yResolution = 0, seed = -1;
-    std::string outfile, sampler;
+    std::string outfile, sampler, integrator;
     std::vector<double> cropWindow;
 };
 
@@ -98,6 +99,11 @@ void applyOverrides(const Options& o, pbrt::SceneDescription& d) {
         spec.name = pbrt::defaultPluginName(category);
         spec.directive = pbrt::categoryDirective(category);
     };
+    if (!o.integrator.empty()) {
+        d.surfaceIntegrator.name = o.integrator;
+        d.surfaceIntegrator.directive = "SurfaceIntegrator";
+        d.surfaceIntegrator.params = pbrt::ParamSet{};
+    }
     if (!o.sampler.empty()) {
         d.sampler.name = o.sampler;
         d.sampler.directive = "Sampler";
@@ -217,6 +223,8 @@ Options parseArguments(int argc, char** argv) {
             }
         } else if (a == "--seed") {
             o.seed = wholeNumber(value(i, "--seed"), "--seed", 0, 2147483647);
+        } else if (a == "--integrator") {
+            o.integrator = value(i, "--integrator");
         } else if (a == "--sampler") {
             o.sampler = value(i, "--sampler");
         } else if (a == "--outfile") {

@@ -33,7 +33,6 @@ constexpr StandIn kStandIns[] = {
     {PluginCategory::Integrator, "exphotonmap", "directlighting"},
     {PluginCategory::Integrator, "irradiancecache", "directlighting"},
     {PluginCategory::Integrator, "igi", "directlighting"},
-    {PluginCategory::Integrator, "diffuseprt", "directlighting"},
     {PluginCategory::Integrator, "glossyprt", "directlighting"},
     {PluginCategory::Integrator, "useprobes", "directlighting"},
     {PluginCategory::Integrator, "dipolesubsurface", "directlighting"},

@@ -215,6 +215,15 @@ class InfiniteLight final : public Light {
     }
 
     bool isInfinite() const override { return true; }
+    std::optional<EnvironmentData> environment() const override {
+        EnvironmentData e;
+        e.width = width_;
+        e.height = height_;
+        e.texels = &texels_;
+        e.scale = scale_;
+        e.lightToWorld = lightToWorld_;
+        return e;
+    }
     bool sample(const glm::vec3&, const glm::vec2& u, LightSample* out) const override {
         glm::vec3 local;
         float pdf;

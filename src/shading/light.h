@@ -5,9 +5,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include "core/mesh.h"
@@ -27,6 +29,16 @@ struct LightSample {
     bool atInfinity = false;
 };
 
+// What an infinite light is made of, for precomputed radiance transfer (which projects it into
+// its own basis): the latitude-longitude texels (top row first; empty for a constant light),
+// the radiance scale, and the light-to-world rotation.
+struct EnvironmentData {
+    int width = 0, height = 0;
+    const std::vector<RGB>* texels = nullptr;
+    RGB scale{1.0f};
+    glm::dmat3 lightToWorld{1.0};
+};
+
 class Light {
   public:
     virtual ~Light() = default;
@@ -36,6 +48,8 @@ class Light {
     virtual bool isDelta() const { return false; }
     // Lights at infinity that rays escaping the scene see (infinite lights).
     virtual bool isInfinite() const { return false; }
+    // For infinite lights: the map and its placement (see EnvironmentData).
+    virtual std::optional<EnvironmentData> environment() const { return std::nullopt; }
     // Radiance along a ray that escapes the scene in direction w (infinite lights only).
     virtual RGB escaped(const glm::vec3& /*w*/) const { return RGB(0.0f); }
     // Solid-angle density of sample() choosing direction w from p, for a ray from p that

@@ -147,6 +147,9 @@ RGB clamp01(const RGB& c) { return glm::clamp(c, RGB(0.0f), RGB(1.0f)); }
 class MatteMaterial final : public Material {
   public:
     MatteMaterial(RGBTex kd, FloatTex sigma) : kd_(std::move(kd)), sigma_(std::move(sigma)) {}
+    std::optional<RGB> diffuseReflectance(const TextureContext& at) const override {
+        return clamp01(kd_->evaluate(at));
+    }
     BSDF bsdf(const TextureContext& at, const glm::vec3& ns, const glm::vec3& ng) const override {
         BSDF b(ns, ng);
         Lobe lobe;
@@ -176,6 +179,9 @@ class PlasticMaterial final : public Material {
     PlasticMaterial(RGBTex kd, RGBTex ks, FloatTex roughness, float (*alphaOf)(float), float eta)
         : kd_(std::move(kd)), ks_(std::move(ks)), roughness_(std::move(roughness)),
           alphaOf_(alphaOf), eta_(eta) {}
+    std::optional<RGB> diffuseReflectance(const TextureContext& at) const override {
+        return clamp01(kd_->evaluate(at));
+    }
     BSDF bsdf(const TextureContext& at, const glm::vec3& ns, const glm::vec3& ng) const override {
         BSDF b(ns, ng);
         Lobe diffuse;

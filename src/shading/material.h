@@ -11,6 +11,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ class Material {
                       const glm::vec3& ng) const = 0;
     // "interface"/"none": not a surface (rays continue through it).
     virtual bool passThrough() const { return false; }
+    // The diffuse reflectance, for diffuse precomputed radiance transfer: matte's Kd, plastic's
+    // Kd (its gloss left out); nullopt for materials with no diffuse part.
+    virtual std::optional<RGB> diffuseReflectance(const TextureContext& /*at*/) const {
+        return std::nullopt;
+    }
 };
 
 // Builds a material from its description. Unknown and unsimulated types give matte (Kd or

@@ -155,6 +155,12 @@ bool ShadingScene::unoccluded(const Scene& scene, const SurfacePoint& from,
     return !intersect(scene, r, &hit, rays);
 }
 
+const Material& ShadingScene::materialOfMesh(int mesh) const {
+    if (mesh >= 0 && static_cast<size_t>(mesh) < meshMaterial_.size())
+        return *meshMaterial_[static_cast<size_t>(mesh)];
+    return *default_;
+}
+
 RGB ShadingScene::escaped(const glm::vec3& w) const {
     RGB sum(0.0f);
     for (const Light* l : infinite_) sum += l->escaped(w);
@@ -208,6 +214,9 @@ bool ShadingScene::intersect(const Scene& scene, Ray ray, SurfacePoint* out,
             sp.p = glm::vec3(p);
             sp.ng = sp.ns = n;
             meshIndex = q.mesh;
+            sp.mesh = q.mesh;
+            sp.triangle = -1;
+            sp.barycentric = glm::vec3(0.0f);
         } else {
             const TriangleMesh& mesh = g.meshes[static_cast<size_t>(hit.mesh)];
             const size_t t = static_cast<size_t>(hit.triangle);
@@ -226,6 +235,9 @@ bool ShadingScene::intersect(const Scene& scene, Ray ray, SurfacePoint* out,
                 b2 = std::clamp(glm::dot(d, glm::cross(tv, e1)) / det, 0.0, 1.0 - b1);
             }
             const double b0 = 1 - b1 - b2;
+            sp.mesh = hit.mesh;
+            sp.triangle = hit.triangle;
+            sp.barycentric = glm::vec3(glm::dvec3(b0, b1, b2));
             sp.p = glm::vec3(b0 * p0 + b1 * p1 + b2 * p2);
             glm::dvec3 ng = glm::cross(p0 - p2, p1 - p2);
             const double len = glm::length(ng);

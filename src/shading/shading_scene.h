@@ -25,6 +25,11 @@ struct SurfacePoint {
     glm::vec3 ns{0, 0, 1};  // shading normal, on ng's side
     glm::vec2 uv{0.0f};
     float t = 0;
+    // Where on the geometry: the mesh (for a sphere or disk, its tessellation), the triangle
+    // and the barycentrics of its three vertices (-1 / 0 for an exact quadric hit, which has no
+    // triangle).
+    int mesh = -1, triangle = -1;
+    glm::vec3 barycentric{0.0f};
     const Material* material = nullptr;
     const AreaLight* areaLight = nullptr;
     // Radiance the surface emits towards w (0 unless it is an area light).
@@ -52,6 +57,9 @@ class ShadingScene {
                     int64_t* rays) const;
 
     const std::vector<const Light*>& lights() const { return lights_; }
+    // The material of a mesh of the bound geometry (the default material if none).
+    const Material& materialOfMesh(int mesh) const;
+    const Geometry& geometry() const { return *geometry_; }
     const std::vector<const Light*>& infiniteLights() const { return infinite_; }
     // Radiance of every infinite light along an escaping direction.
     RGB escaped(const glm::vec3& w) const;

@@ -16,3 +16,14 @@ target_compile_options(gl_hemicube_tests PRIVATE ${PBRT_WARNING_FLAGS})
 target_compile_definitions(gl_hemicube_tests PRIVATE
   PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}")
 gtest_discover_tests(gl_hemicube_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The mesh image renderer (opengl_prt's rasterizer): every pixel of per-vertex colours drawn
+# through a perspective view against rays from the perspective camera plugin itself, on EGL
+# and OSMesa.
+add_executable(gl_mesh_image_tests gl_mesh_image_test.cpp)
+target_link_libraries(gl_mesh_image_tests PRIVATE pbrt_gl GTest::gtest GTest::gtest_main)
+target_compile_options(gl_mesh_image_tests PRIVATE ${PBRT_WARNING_FLAGS})
+target_compile_definitions(gl_mesh_image_tests PRIVATE
+  PBRT_BUILTIN_PLUGIN_DIR="${PBRT_PLUGIN_OUTPUT_DIR}")
+add_dependencies(gl_mesh_image_tests pbrt_camera_perspective)
+gtest_discover_tests(gl_mesh_image_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -51,7 +51,8 @@ add_custom_command(OUTPUT ${glad_outputs}
 # project's flags.
 set_source_files_properties(${glad_dir}/src/gl.c PROPERTIES LANGUAGE CXX GENERATED ON)
 
-add_library(pbrt_gl STATIC gl_context.cpp gl_util.cpp gl_hemicube.cpp gl_hemicube_integrator.cpp ${glad_dir}/src/gl.c)
+add_library(pbrt_gl STATIC gl_context.cpp gl_util.cpp gl_hemicube.cpp gl_hemicube_integrator.cpp gl_mesh_image.cpp
+  ${glad_dir}/src/gl.c)
 target_include_directories(pbrt_gl
   PUBLIC ${PROJECT_SOURCE_DIR}/src/plugins ${glad_dir}/include
   PRIVATE ${PBRT_EGL_INCLUDE_DIR} ${PBRT_OSMESA_INCLUDE_DIR})

@@ -7,3 +7,5 @@ pbrt_add_plugin(integrator directlighting SOURCES directlighting.cpp LIBRARIES p
 pbrt_add_plugin(integrator path SOURCES path.cpp LIBRARIES pbrt_shading)
 pbrt_add_plugin(integrator whitted SOURCES whitted.cpp LIBRARIES pbrt_shading)
 pbrt_add_plugin(integrator ambientocclusion SOURCES ambientocclusion.cpp LIBRARIES pbrt_shading)
+pbrt_add_plugin(integrator diffuseprt SOURCES diffuseprt.cpp LIBRARIES pbrt_prt pbrt_shading)
+pbrt_add_plugin(integrator opengl_prt SOURCES opengl_prt.cpp LIBRARIES pbrt_prt pbrt_shading pbrt_gl)

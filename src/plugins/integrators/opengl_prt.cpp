@@ -1,0 +1,171 @@
+// Surface integrator "opengl_prt": the renderer on hardware that the seed document found
+// missing. The per-vertex radiance of diffuse precomputed radiance transfer (the same transfer
+// and lighting as diffuseprt, src/prt/vertex_radiance.h) is rasterized by OpenGL, headless on
+// EGL or OSMesa, through the scene's perspective camera: one draw and one readback per frame.
+// Pixels no surface covers see the environment, as in diffuseprt. The two images of one scene
+// differ only where rasterization and ray casting see different surfaces (edges).
+// Parameters: see info() below (the table is the only source).
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include "core/stats.h"
+#include "gl/gl_context.h"
+#include "gl/gl_mesh_image.h"
+#include "prt/vertex_radiance.h"
+#include "shading/shading_integrator.h"
+
+namespace pbrt {
+
+class OpenGlPrtIntegrator final : public ShadingIntegrator {
+  public:
+    static const PluginInfo& info() {
+        static const PluginInfo kInfo = [] {
+            std::vector<ParamSpec> params = prt::relightParamSpecs();
+            params.push_back({"string", kGlBackendParam, "auto", kGlBackendParamDescription});
+            return PluginInfo{PluginCategory::Integrator,
+                              "opengl_prt",
+                              "Diffuse precomputed radiance transfer per vertex, relit by the "
+                              "scene's environment and rasterized by OpenGL (EGL or OSMesa).",
+                              params,
+                              {"shading", "prt", "opengl"},
+                              {shadingRayQueries()}};
+        }();
+        return kInfo;
+    }
+
+    static std::unique_ptr<OpenGlPrtIntegrator> create(const PluginParams& params,
+                                                       const CreateContext& context) {
+        const std::string backend = params.getString(kGlBackendParam);
+        std::optional<GlBackend> parsed = parseGlBackend(backend);
+        if (!parsed)
+            params.fail(kGlBackendParam,
+                        "'string glbackend' must be \"egl\", \"osmesa\" or "
+                        "\"auto\", not \"" +
+                            backend + "\"");
+        const PluginInfo* camera = context.chosenIn(PluginCategory::Camera);
+        if (camera && camera->name != "perspective")
+            throwSceneError(params.directiveLocation(),
+                            "opengl_prt rasterizes through a perspective camera, not '" +
+                                camera->name +
+                                "': use Camera \"perspective\" (or diffuseprt, "
+                                "which traces any camera's rays)");
+        PerspectiveView view = perspectiveViewFromCamera(context.scene.camera, context.film);
+        return std::make_unique<OpenGlPrtIntegrator>(context, prt::relightOptions(params), *parsed,
+                                                     view, params.directiveLocation());
+    }
+
+    OpenGlPrtIntegrator(const CreateContext& context, prt::RelightOptions options,
+                        GlBackend backend, PerspectiveView view, SourceLocation location)
+        : ShadingIntegrator(context),
+          options_(options),
+          backend_(backend),
+          view_(view),
+          location_(std::move(location)),
+          diagnostics_(context.diagnostics) {}
+
+    ~OpenGlPrtIntegrator() override {
+        // GL objects die before their context, on the thread that rendered.
+        renderer_.reset();
+        context_.reset();
+    }
+
+    // GL keeps to the thread that created the context.
+    bool providesParallelFrames() const override { return false; }
+
+    void preprocess(const Scene& scene, const FrameContext& frame) override {
+        ShadingIntegrator::preprocess(scene, frame);
+        std::call_once(relit_, [&] {
+            std::optional<prt::Environment> env = prt::environmentOf(shading());
+            if (!env) {
+                diagnostics_.warning(location_,
+                                     "opengl_prt relights by the scene's infinite light, and it "
+                                     "has none: the surfaces are black");
+                env = prt::Environment{};
+                env->scale = glm::dvec3(0.0);
+            }
+            baseEnvironment_ = *env;
+            environment_ = *env;
+            environment_.lightToWorld = options_.rotation * env->lightToWorld;
+            relit_result_ = prt::relightVertices(scene, shading(), *env, options_);
+            Stats::instance().setValue("prt_vertices_flipped",
+                                       std::to_string(relit_result_.verticesFlipped));
+            std::string report;
+            context_ = GlContext::create(backend_, &report);
+            if (!context_)
+                throwSceneError(location_, "no OpenGL back end could start:\n" + report +
+                                               "\n(diffuseprt renders the same image by ray "
+                                               "tracing, without GL)");
+            renderer_ = std::make_unique<GlMeshImageRenderer>(*context_);
+            renderer_->upload(scene.geometry());
+            Stats& stats = Stats::instance();
+            stats.setValue("gl_renderer", jsonQuote(context_->summary()));
+            stats.setValue("prt_vertices", std::to_string(relit_result_.vertices));
+            stats.setValue("prt_transfer_values_per_vertex",
+                           std::to_string(relit_result_.transferValuesPerVertex));
+            setSeconds("prt_transfer_seconds", relit_result_.transferSeconds);
+        });
+        // A relit frame: the lighting projected (rotation included), one dot product per
+        // vertex, one draw and one readback.
+        using Clock = std::chrono::steady_clock;
+        const Clock::time_point start = Clock::now();
+        prt::applyLighting(relit_result_, prt::lightingCoefficients(baseEnvironment_, options_));
+        const Clock::time_point lit = Clock::now();
+        PerspectiveView view = view_;
+        view.cameraToWorld = frame.cameraToWorld;
+        image_ = renderer_->render(relit_result_.radiance, view);
+        const Clock::time_point drawn = Clock::now();
+        setSeconds("prt_relight_seconds", std::chrono::duration<double>(lit - start).count());
+        setSeconds("gl_render_seconds", std::chrono::duration<double>(drawn - lit).count());
+        char ms[32];
+        std::snprintf(ms, sizeof ms, "%.3f",
+                      1e3 * std::chrono::duration<double>(drawn - start).count());
+        Stats::instance().setValue("prt_relight_frame_ms", ms);
+    }
+
+    void evaluate(const Scene&, const FrameContext&, const SampleBlock& block, const RayBlock& rays,
+                  ValueBlock& out) const override {
+        const size_t n = block.samples.size();
+        out.values.assign(n, glm::vec3(0.0f));
+        for (size_t i = 0; i < n; ++i) {
+            if (rays.weights[i] == 0.0f) continue;
+            const int x = static_cast<int>(std::floor(block.samples[i].imageX));
+            const int y = static_cast<int>(std::floor(block.samples[i].imageY));
+            if (x < 0 || y < 0 || x >= view_.width || y >= view_.height) continue;
+            const glm::vec4& p = image_[static_cast<size_t>(y) * view_.width + x];
+            glm::vec3 v =
+                p.a > 0 ? glm::vec3(p)
+                        : glm::vec3(prt::environmentRadiance(
+                              environment_, glm::normalize(glm::dvec3(rays.rays[i].direction))));
+            if (!std::isfinite(v.r) || !std::isfinite(v.g) || !std::isfinite(v.b))
+                v = glm::vec3(0.0f);
+            out.values[i] = v * rays.weights[i];
+        }
+    }
+
+  protected:
+    RGB Li(const Scene&, const Ray&, SampleStream&, int64_t*) const override { return RGB(0.0f); }
+
+  private:
+    static void setSeconds(const char* key, double seconds) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.6f", seconds);
+        Stats::instance().setValue(key, text);
+    }
+
+    prt::RelightOptions options_;
+    GlBackend backend_;
+    PerspectiveView view_;
+    SourceLocation location_;
+    Diagnostics& diagnostics_;
+    std::once_flag relit_;
+    prt::Environment baseEnvironment_, environment_;  // as the scene has it; rotated
+    prt::RelightResult relit_result_;
+    std::unique_ptr<GlContext> context_;
+    std::unique_ptr<GlMeshImageRenderer> renderer_;
+    std::vector<glm::vec4> image_;
+};
+
+}  // namespace pbrt
+
+PBRT_REGISTER_PLUGIN(pbrt::OpenGlPrtIntegrator)
