@@ -63,7 +63,7 @@ add_subdirectory(gl)
 # The shading plugins on the real scenes, rendered small.
 add_test(NAME cli_shading COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_shading.py)
 set_tests_properties(cli_shading PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
-  "PBRT=$<TARGET_FILE:pbrt>;PBRT_IMAGE=$<TARGET_FILE:pbrt-image>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_IMAGE=$<TARGET_FILE:pbrt-image>;PBRT_PRT=$<TARGET_FILE:pbrt-prt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 
 add_test(NAME cli_reliability COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_reliability.py)
 set_tests_properties(cli_reliability PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT

@@ -14,6 +14,7 @@ import zlib
 
 PBRT = os.environ["PBRT"]
 PBRT_IMAGE = os.environ["PBRT_IMAGE"]
+PBRT_PRT = os.environ["PBRT_PRT"]
 SHARED = os.path.abspath(os.environ["PBRT_SHARED_SCENES_DIR"])
 
 
@@ -240,6 +241,68 @@ class ImageTool(unittest.TestCase):
                                                                   "1"], ["--seed", "-1"]]:
                 r = subprocess.run([PBRT] + args + [full], capture_output=True, text=True)
                 self.assertEqual(r.returncode, 2, args)
+
+
+class PrtTool(unittest.TestCase):
+    """pbrt-prt on the vismaps of a real sequence run: the vertices of a convex mesh (a
+    tetrahedron) see the whole sky, so relit by a constant environment of radiance 1 with
+    albedo 1 each is exactly 1 (Haar: to the texel-centre cosine's 2e-3); damaged files and
+    maps of the wrong kind are refused, naming the file."""
+
+    def sequence(self, d, camera, size):
+        scene = os.path.join(d, "tet.pbrt")
+        with open(scene, "w") as f:
+            f.write('Film "hemicube_vismap" "string filename" "%s/tet.vismap" '
+                    '"integer xresolution" %d "integer yresolution" %d\n'
+                    'Sampler "hemicube_sampler"\nCamera "%s"\n'
+                    'SurfaceIntegrator "visibility"\n'
+                    'Renderer "sequence_renderer" "integer meshshape" 0\nWorldBegin\n'
+                    'Shape "trianglemesh" "point P" [0 0 0  1 0 0  0 1 0  0 0 1] '
+                    '"integer indices" [0 2 1  0 1 3  0 3 2  1 2 3]\nWorldEnd\n'
+                    % (d, size, size, camera))
+        r = subprocess.run([PBRT, "--quiet", scene], capture_output=True, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return [os.path.join(d, "tet.%d.vismap" % i) for i in range(4)]
+
+    def relight(self, prt, *extra):
+        r = subprocess.run([PBRT_PRT, "relight", prt, "constant"] + list(extra),
+                           capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return [json.loads(line) for line in r.stdout.splitlines()]
+
+    def test_convex_vertices_relit_by_a_constant_sky_are_one(self):
+        with tempfile.TemporaryDirectory() as d:
+            maps = self.sequence(d, "hemicube_camera", 16)
+            prt = os.path.join(d, "tet.prt")
+            r = subprocess.run([PBRT_PRT, "transfer", "--sh", "3", "-o", prt] + maps,
+                               capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            rows = self.relight(prt)
+            self.assertEqual(sorted(row["vertex"] for row in rows), [0, 1, 2, 3])
+            for row in rows:
+                for c in row["rgb"]:
+                    self.assertAlmostEqual(c, 1.0, places=5)
+            r = subprocess.run([PBRT_PRT, "info", prt], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("4", r.stdout)
+            # Haar needs global cube maps: the local ones are refused, naming the file.
+            r = subprocess.run([PBRT_PRT, "transfer", "--haar", "-o", prt] + maps,
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("tet.0.vismap", r.stderr)
+            maps = self.sequence(d, "hemicube_camera_global", 16)
+            r = subprocess.run([PBRT_PRT, "transfer", "--haar", "-o", prt] + maps,
+                               capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            for row in self.relight(prt):
+                for c in row["rgb"]:
+                    self.assertAlmostEqual(c, 1.0, delta=2e-3)  # texel-centre cosine at R 16
+            with open(prt, "r+b") as f:
+                f.seek(20)
+                f.write(b"\xff")
+            r = subprocess.run([PBRT_PRT, "info", prt], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("tet.prt", r.stderr)
 
 
 if __name__ == "__main__":

@@ -162,6 +162,13 @@ TEST(PrtRender, HardwareAndSoftwareAgree) {
     sw.sampler.params = parse(std::string(kCentres) + "WorldBegin\nWorldEnd\n").sampler.params;
     SceneDescription gl = sw;
     gl.surfaceIntegrator.name = "opengl_prt";
+    // One GL texel a pixel, its centre the pixel's: the same points as the ray tracer's.
+    Param one;
+    one.type = ParamType::Integer;
+    one.typeName = "integer";
+    one.name = "supersample";
+    one.numbers = {1};
+    gl.surfaceIntegrator.params.add(one);
     const RGBImage software = renderDescription(sw, "teapot_sw");
     RGBImage hardware;
     try {

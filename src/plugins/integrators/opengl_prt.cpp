@@ -23,6 +23,10 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
         static const PluginInfo kInfo = [] {
             std::vector<ParamSpec> params = prt::relightParamSpecs();
             params.push_back({"string", kGlBackendParam, "auto", kGlBackendParamDescription});
+            params.push_back({"integer", "supersample", "4",
+                              "the image is drawn at this many times the film's resolution in x "
+                              "and y, and each sample reads the texel under it, so that edges "
+                              "are antialiased by the film as the ray tracer's are (1 to 8)"});
             return PluginInfo{PluginCategory::Integrator,
                               "opengl_prt",
                               "Diffuse precomputed radiance transfer per vertex, relit by the "
@@ -50,17 +54,26 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
                                 camera->name +
                                 "': use Camera \"perspective\" (or diffuseprt, "
                                 "which traces any camera's rays)");
-        PerspectiveView view = perspectiveViewFromCamera(context.scene.camera, context.film);
+        const int supersample = params.getInt("supersample");
+        if (supersample < 1 || supersample > 8)
+            params.fail("supersample", "'integer supersample' must be between 1 and 8, got " +
+                                           std::to_string(supersample));
+        ImageGeometry fine = context.film;
+        fine.xResolution *= supersample;
+        fine.yResolution *= supersample;
+        PerspectiveView view = perspectiveViewFromCamera(context.scene.camera, fine);
         return std::make_unique<OpenGlPrtIntegrator>(context, prt::relightOptions(params), *parsed,
-                                                     view, params.directiveLocation());
+                                                     view, supersample, params.directiveLocation());
     }
 
     OpenGlPrtIntegrator(const CreateContext& context, prt::RelightOptions options,
-                        GlBackend backend, PerspectiveView view, SourceLocation location)
+                        GlBackend backend, PerspectiveView view, int supersample,
+                        SourceLocation location)
         : ShadingIntegrator(context),
           options_(options),
           backend_(backend),
           view_(view),
+          supersample_(supersample),
           location_(std::move(location)),
           diagnostics_(context.diagnostics) {}
 
@@ -129,8 +142,8 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
         out.values.assign(n, glm::vec3(0.0f));
         for (size_t i = 0; i < n; ++i) {
             if (rays.weights[i] == 0.0f) continue;
-            const int x = static_cast<int>(std::floor(block.samples[i].imageX));
-            const int y = static_cast<int>(std::floor(block.samples[i].imageY));
+            const int x = static_cast<int>(std::floor(block.samples[i].imageX * supersample_));
+            const int y = static_cast<int>(std::floor(block.samples[i].imageY * supersample_));
             if (x < 0 || y < 0 || x >= view_.width || y >= view_.height) continue;
             const glm::vec4& p = image_[static_cast<size_t>(y) * view_.width + x];
             glm::vec3 v =
@@ -155,7 +168,8 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
 
     prt::RelightOptions options_;
     GlBackend backend_;
-    PerspectiveView view_;
+    PerspectiveView view_;  // at supersample_ times the film's resolution
+    int supersample_;
     SourceLocation location_;
     Diagnostics& diagnostics_;
     std::once_flag relit_;
