@@ -6,8 +6,8 @@ with several lighting coefficient counts) and by `opengl_prt`, each compared wit
 
 usage: bench/prt_accuracy.py [--build build] [--size 200] [--reference-spp 64] [--quick]
 
-Writes bench/results/prt_accuracy.json, the table into docs/prt.md (between its markers),
-docs/images/prt-*.png (side-by-side renders) and docs/images/prt-error.png (if matplotlib)."""
+Writes bench/results/prt_accuracy.json, the table into docs/prt.md (between its markers) and
+docs/images/prt-*.png (the side-by-side renders)."""
 import argparse
 import datetime
 import json
