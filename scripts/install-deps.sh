@@ -16,6 +16,8 @@ packages=(
   # The libFuzzer targets (fuzz/, scripts/fuzz.sh, ctest fuzz_short): clang and its sanitizer
   # and fuzzer runtimes (--no-install-recommends leaves the runtimes out of clang alone).
   clang libclang-rt-14-dev
+  # The single-node Slurm test of sharded sequences (tests/cluster/test_slurm.sh).
+  slurm-wlm munge
 )
 
 # The benchmarks' plots (bench/report.py) also need Debian's numpy and matplotlib.

@@ -54,8 +54,9 @@ echo "sanitize.sh: asan build: $((t1 - t0)) s (-j$jobs)"
 # Left out: fuzz_short (clang targets of its own) and cli_malformed, which runs every pbrt under
 # RLIMIT_AS = 4 GiB: ASan reserves terabytes of address space for its shadow memory and cannot
 # start under that limit (the malformed inputs are covered under ASan by the fuzz targets and by
-# core_tests). PBRT_SANITIZE_EXCLUDE replaces this ctest -E regex.
-filter=(-E "${PBRT_SANITIZE_EXCLUDE:-^(fuzz_short|cli_malformed)\$}")
+# core_tests), and cluster_slurm: its job array runs pbrt, which the rest of the suite already
+# runs under ASan, through Debian's Slurm daemons. PBRT_SANITIZE_EXCLUDE replaces this regex.
+filter=(-E "${PBRT_SANITIZE_EXCLUDE:-^(fuzz_short|cli_malformed|cluster_slurm)\$}")
 if [ "$subset" -eq 1 ]; then
   filter+=(-L '^(core|pipeline|cli)$')
 fi

@@ -21,6 +21,7 @@
 #include "core/parser.h"
 #include "core/plugin_registry.h"
 #include "core/render_job.h"
+#include "core/shard.h"
 #include "core/stats.h"
 #include "core/suggest.h"
 #include "plugin_docs.h"
@@ -44,6 +45,10 @@ options:
   --stats FILE        write what the run did as JSON (plugins, rays, texels, files, ...)
   --frames A:B        render only frames A <= i < B of a sequence (A: or :B leave one open)
   --resume            skip the frames whose files an earlier run left complete and valid
+  --shard I/N         render shard I (0-based) of N of a sequence's frames (after --frames):
+                      N contiguous ranges; all N shards write exactly a single run's files
+  --manifest FILE     write the sequence's manifest (frames, files, hashes, timings) to FILE;
+                      pbrt-vismap verify checks a set of them (docs/cluster.md)
   --spp N             samples per pixel, replacing the scene's (pixelsamples; stratified:
                       xsamples = ysamples = sqrt(N) rounded)
   --resolution WxH    image size, replacing the film's xresolution and yresolution
@@ -70,6 +75,8 @@ struct Options {
     int spp = 0, xResolution = 0, yResolution = 0, seed = -1;
     std::string outfile, sampler, integrator;
     std::vector<double> cropWindow;
+    pbrt::ShardSpec shard;
+    std::string manifest;
 };
 
 int wholeNumber(const std::string& text, const char* flag, long low, long high) {
@@ -209,6 +216,13 @@ Options parseArguments(int argc, char** argv) {
                                        "'");
             o.xResolution = wholeNumber(v.substr(0, x), "--resolution", 1, 65536);
             o.yResolution = wholeNumber(v.substr(x + 1), "--resolution", 1, 65536);
+        } else if (a == "--shard") {
+            std::string why;
+            std::optional<pbrt::ShardSpec> shard = pbrt::parseShard(value(i, "--shard"), &why);
+            if (!shard) throw pbrt::UsageError("--shard " + why);
+            o.shard = *shard;
+        } else if (a == "--manifest") {
+            o.manifest = value(i, "--manifest");
         } else if (a == "--cropwindow") {
             o.cropWindow.clear();
             for (int k = 0; k < 4; ++k) {
@@ -217,8 +231,7 @@ Options parseArguments(int argc, char** argv) {
                 const double x = std::strtod(v.c_str(), &end);
                 if (v.empty() || *end != 0 || !(x >= 0 && x <= 1))
                     throw pbrt::UsageError(
-                        "--cropwindow needs four fractions X0 X1 Y0 Y1 in [0, 1], not '" + v +
-                        "'");
+                        "--cropwindow needs four fractions X0 X1 Y0 Y1 in [0, 1], not '" + v + "'");
                 o.cropWindow.push_back(x);
             }
         } else if (a == "--seed") {
@@ -332,6 +345,17 @@ int main(int argc, char** argv) {
             job.options.frameBegin = options.frameBegin;
             job.options.frameEnd = options.frameEnd;
             job.options.resume = options.resume;
+            job.options.shardIndex = options.shard.index;
+            job.options.shardCount = options.shard.count;
+            job.options.manifestPath = options.manifest;
+            job.options.sceneFiles = options.scenes;
+            const pbrt::ResolvedPlugin* renderer = loaded.find(pbrt::PluginCategory::Renderer);
+            if ((options.shard.count > 1 || !options.manifest.empty()) && renderer &&
+                !renderer->module->info->providesCapability("sequence"))
+                throw pbrt::UsageError(
+                    "--shard and --manifest split a sequence: name Renderer "
+                    "\"sequence_renderer\" (renderer '" +
+                    renderer->name + "' renders one frame)");
             loaded.renderer->render(job);
             pbrt::Stats& stats = pbrt::Stats::instance();
             if (job.framesResumed > 0 || options.resume)
@@ -372,6 +396,9 @@ int main(int argc, char** argv) {
     } catch (const pbrt::SceneError& e) {
         std::cerr << e.what() << "\n";
         status = 1;
+    } catch (const pbrt::UsageError& e) {
+        std::cerr << "pbrt: error: " << e.what() << "\n";
+        status = 2;
     } catch (const std::exception& e) {
         std::cerr << "pbrt: error: " << e.what() << "\n";
         status = 1;

@@ -6,6 +6,7 @@
 //   pbrt-vismap diff [options] A B             two files, or two directories of vismaps
 //   pbrt-vismap ply SCENE SHAPE BASE OUT.ply   per-vertex fractions of a sequence as a PLY mesh
 //   pbrt-vismap render SCENE SHAPE BASE OUT.png  a picture of the mesh coloured by them
+//   pbrt-vismap verify MANIFEST-OR-DIR...      a sharded sequence: missing or corrupt frames
 //
 // Exit status: 0 success, 1 a bad file or a difference above tolerance, 2 usage error.
 #include <dirent.h>
@@ -18,10 +19,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,6 +36,7 @@
 #include "core/parser.h"
 #include "core/plugin_registry.h"
 #include "core/shapes.h"
+#include "core/shard.h"
 #include "core/stats.h"
 #include "core/vismap.h"
 #include "core/vismap_stats.h"
@@ -62,7 +66,14 @@ constexpr const char* kUsage = R"(usage: pbrt-vismap COMMAND ...
                                 a picture of that mesh coloured by cosine-weighted visible
                                 fraction (dark blue 0 ... yellow 1), seen from above (--up)
 
-exit status: 0 success, 1 bad file or difference above tolerance, 2 usage error
+  verify MANIFEST-OR-DIR...     checks the shards of a sequence (pbrt --shard I/N --manifest):
+                                every shard there, every frame's files present with the size
+                                and hash the manifest recorded, vismaps decoding and holding
+                                their frame; prints the frames to rerun and the commands that
+                                rerun them (a directory: every *.manifest file in it)
+
+exit status: 0 success, 1 bad file or difference above tolerance (verify: frames to rerun),
+2 usage error
 )";
 
 struct Usage : std::runtime_error {
@@ -483,6 +494,145 @@ int render(const std::string& scenePath, int shape, const std::string& base, con
     return 0;
 }
 
+// Ranges "3, 7-9, 12" of sorted frames, and the [A, B) pairs behind them.
+std::vector<std::pair<int64_t, int64_t>> frameRanges(const std::vector<int64_t>& frames) {
+    std::vector<std::pair<int64_t, int64_t>> out;
+    for (int64_t f : frames) {
+        if (!out.empty() && out.back().second == f)
+            out.back().second = f + 1;
+        else
+            out.emplace_back(f, f + 1);
+    }
+    return out;
+}
+
+int verify(const std::vector<std::string>& paths) {
+    namespace fs = std::filesystem;
+    std::vector<std::string> manifests;
+    for (const std::string& p : paths) {
+        std::error_code ec;
+        if (fs::is_directory(p, ec)) {
+            std::vector<std::string> found;
+            for (const auto& entry : fs::directory_iterator(p, ec))
+                if (entry.path().extension() == ".manifest") found.push_back(entry.path().string());
+            std::sort(found.begin(), found.end());
+            if (found.empty())
+                throw std::runtime_error("no *.manifest file in directory '" + p + "'");
+            manifests.insert(manifests.end(), found.begin(), found.end());
+        } else {
+            manifests.push_back(p);
+        }
+    }
+    std::vector<pbrt::ShardManifest> shards;
+    std::vector<std::string> shardFiles;
+    for (const std::string& m : manifests) {
+        shards.push_back(pbrt::readShardManifest(m));
+        shardFiles.push_back(m);
+    }
+    const pbrt::ShardManifest& first = shards.front();
+    const int64_t count = first.shard.count;
+    std::vector<int> seen(static_cast<size_t>(count), -1);
+    std::vector<std::string> problems;
+    for (size_t k = 0; k < shards.size(); ++k) {
+        const pbrt::ShardManifest& m = shards[k];
+        if (m.shard.count != count || m.runBegin != first.runBegin || m.runEnd != first.runEnd ||
+            m.scenes != first.scenes)
+            throw std::runtime_error("'" + shardFiles[k] + "' is a shard of another run than '" +
+                                     shardFiles[0] + "' (scene, frames or shard count differ)");
+        int& slot = seen[static_cast<size_t>(m.shard.index)];
+        if (slot >= 0)
+            throw std::runtime_error("shard " + std::to_string(m.shard.index) +
+                                     " appears twice: '" + shardFiles[static_cast<size_t>(slot)] +
+                                     "' and '" + shardFiles[k] + "'");
+        slot = static_cast<int>(k);
+    }
+    std::vector<int64_t> rerun;
+    int64_t good = 0, skipped = 0;
+    for (int64_t i = 0; i < count; ++i) {
+        int64_t b, e;
+        pbrt::shardRange(first.runBegin, first.runEnd, pbrt::ShardSpec{i, count}, &b, &e);
+        const int slot = seen[static_cast<size_t>(i)];
+        if (slot < 0) {
+            problems.push_back("shard " + std::to_string(i) + " of " + std::to_string(count) +
+                               " has no manifest (frames " + std::to_string(b) + " to " +
+                               std::to_string(e - 1) + ")");
+            for (int64_t f = b; f < e; ++f) rerun.push_back(f);
+            continue;
+        }
+        const pbrt::ShardManifest& m = shards[static_cast<size_t>(slot)];
+        const fs::path dir = fs::path(shardFiles[static_cast<size_t>(slot)]).parent_path();
+        if (m.shardBegin != b || m.shardEnd != e)
+            problems.push_back("'" + shardFiles[static_cast<size_t>(slot)] + "' holds frames " +
+                               std::to_string(m.shardBegin) + " to " + std::to_string(m.shardEnd) +
+                               ", not the shard's " + std::to_string(b) + " to " +
+                               std::to_string(e));
+        std::vector<const pbrt::ManifestFrame*> byFrame(
+            static_cast<size_t>(std::max<int64_t>(e - b, 0)), nullptr);
+        for (const pbrt::ManifestFrame& f : m.frames)
+            if (f.frame >= b && f.frame < e) byFrame[static_cast<size_t>(f.frame - b)] = &f;
+        for (int64_t f = b; f < e; ++f) {
+            const pbrt::ManifestFrame* mf = byFrame[static_cast<size_t>(f - b)];
+            std::string why;
+            if (!mf) {
+                why = "not in its shard's manifest";
+            } else if (mf->status == "skipped") {
+                ++skipped;
+                continue;
+            } else if (mf->status != "rendered" && mf->status != "resumed") {
+                why = mf->status;
+            } else if (mf->files.empty()) {
+                why = "no file recorded";
+            } else {
+                for (const pbrt::ManifestFile& file : mf->files) {
+                    const fs::path path =
+                        fs::path(file.path).is_absolute() ? fs::path(file.path) : dir / file.path;
+                    std::optional<pbrt::ManifestFile> now = pbrt::describeFile(path.string());
+                    if (!now) {
+                        why = "'" + path.string() + "' is missing";
+                    } else if (now->bytes != file.bytes || now->hash != file.hash) {
+                        why = "'" + path.string() + "' differs from the manifest (size or hash)";
+                    } else if (path.extension() == ".vismap") {
+                        try {
+                            const pbrt::Vismap map = pbrt::readVismapFile(path.string());
+                            if (map.header.frameIndex != f)
+                                why = "'" + path.string() + "' holds frame " +
+                                      std::to_string(map.header.frameIndex);
+                        } catch (const std::exception& ex) {
+                            why = ex.what();
+                        }
+                    }
+                    if (!why.empty()) break;
+                }
+            }
+            if (why.empty()) {
+                ++good;
+            } else {
+                if (problems.size() < 20)
+                    problems.push_back("frame " + std::to_string(f) + ": " + why);
+                rerun.push_back(f);
+            }
+        }
+    }
+    std::sort(rerun.begin(), rerun.end());
+    rerun.erase(std::unique(rerun.begin(), rerun.end()), rerun.end());
+    const int64_t total = first.runEnd - first.runBegin;
+    std::cout << "verify: " << shards.size() << " of " << count << " shard manifests, " << total
+              << " frames: " << good << " complete, " << skipped << " skipped (no normal), "
+              << rerun.size() << " to rerun\n";
+    for (const std::string& p : problems) std::cout << "  " << p << "\n";
+    if (rerun.empty()) return 0;
+    std::string list;
+    for (const auto& r : frameRanges(rerun))
+        list += (list.empty() ? "" : ", ") + std::to_string(r.first) +
+                (r.second - r.first > 1 ? "-" + std::to_string(r.second - 1) : "");
+    std::cout << "frames to rerun: " << list << "\n";
+    std::string scenes;
+    for (const std::string& sc : first.scenes) scenes += " " + sc;
+    for (const auto& r : frameRanges(rerun))
+        std::cout << "  pbrt --resume --frames " << r.first << ":" << r.second << scenes << "\n";
+    return 1;
+}
+
 int run(const std::vector<std::string>& a) {
     if (a.empty()) throw Usage("no command");
     const std::string& cmd = a[0];
@@ -512,6 +662,10 @@ int run(const std::vector<std::string>& a) {
         return stats(rest, json);
     }
     if (cmd == "diff") return diff(rest);
+    if (cmd == "verify") {
+        if (rest.empty()) throw Usage("verify needs manifests or a directory of them");
+        return verify(rest);
+    }
     if (cmd == "render") {
         int width = 640, height = 480;
         glm::dvec3 up(0, 1, 0);

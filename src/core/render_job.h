@@ -17,6 +17,11 @@ struct RenderOptions {
     int64_t frameBegin = -1, frameEnd = -1;
     // Skip the frames whose files an earlier run left complete (Film::frameFiles).
     bool resume = false;
+    // --shard I/N: this run renders shard I of the frames (core/shard.h); count 1 = all.
+    int64_t shardIndex = 0, shardCount = 1;
+    // --manifest FILE: the shard's manifest (core/shard.h); empty = none.
+    std::string manifestPath;
+    std::vector<std::string> sceneFiles;  // for the manifest
 };
 
 struct RenderJob {

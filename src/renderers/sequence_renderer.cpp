@@ -4,10 +4,14 @@
 // the view). Frames run in parallel, each frame's blocks serially, so the bytes written do not
 // depend on the thread count; a film or integrator writing base.ext writes base.<frame>.ext.
 // Parameters: see info() below (the table is the only source).
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <optional>
 
@@ -21,6 +25,7 @@
 #include "core/progress.h"
 #include "core/render_job.h"
 #include "core/scene.h"
+#include "core/shard.h"
 #include "core/stats.h"
 #include "core/vertex_frames.h"
 
@@ -132,6 +137,13 @@ class SequenceRenderer final : public Renderer {
         if (job.options.frameBegin >= 0) begin = job.options.frameBegin, end = job.options.frameEnd;
         begin = std::min(begin, count);
         end = std::min(end, count);
+        // The run's frames [begin, end), of which this shard renders its part (core/shard.h).
+        const int64_t runBegin = begin, runEnd = end;
+        shardRange(runBegin, runEnd, ShardSpec{job.options.shardIndex, job.options.shardCount},
+                   &begin, &end);
+        const auto started = std::chrono::steady_clock::now();
+        const std::string startedAt = utcTimestamp();
+        std::vector<int64_t> skippedFrames;
 
         std::vector<FrameContext> frames;
         int64_t skipped = 0;
@@ -140,6 +152,7 @@ class SequenceRenderer final : public Renderer {
             const VertexPlacement& p = placements_[i];
             if (p.skip) {
                 // A mesh vertex without a normal: nothing to orient a hemicube by; not an error.
+                skippedFrames.push_back(i);
                 if (++skipped <= 10)
                     skippedList += (skippedList.empty() ? "" : ", ") + std::to_string(i);
                 continue;
@@ -162,11 +175,19 @@ class SequenceRenderer final : public Renderer {
                                                    skippedList + (skipped > 10 ? ", ..." : ""));
 
         placementTimer.reset();
+        const std::vector<FrameContext> shardFrames = frames;
         if (resume_ || job.options.resume) frames = incompleteFrames(job, frames);
         ProgressReporter progress(
             static_cast<int64_t>(frames.size()), "Frames",
             job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
         std::vector<std::vector<std::string>> written(frames.size());
+        std::vector<double> frameSeconds(frames.size(), -1);  // -1: not rendered (stopped)
+        auto timedFrame = [&](size_t k, bool parallelBlocks) {
+            const auto t0 = std::chrono::steady_clock::now();
+            written[k] = renderFrame(job, frames[k], nullptr, parallelBlocks);
+            frameSeconds[k] =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        };
         // From here a Ctrl-C lets the frames in flight finish (core/interrupt.h).
         InterruptibleSection interruptible;
         const bool parallelFrames = job.integrator.providesParallelFrames();
@@ -177,7 +198,7 @@ class SequenceRenderer final : public Renderer {
                     ++notStarted;
                     return;
                 }
-                written[k] = renderFrame(job, frames[k], nullptr, /*parallelBlocks=*/false);
+                timedFrame(static_cast<size_t>(k), /*parallelBlocks=*/false);
                 progress.update(1);
             });
             job.framesInterrupted = notStarted;
@@ -197,7 +218,7 @@ class SequenceRenderer final : public Renderer {
                         job.scene,
                         std::vector<FrameContext>(frames.begin() + start, frames.begin() + end));
                 for (size_t k = start; k < end; ++k) {
-                    written[k] = renderFrame(job, frames[k], nullptr, /*parallelBlocks=*/true);
+                    timedFrame(k, /*parallelBlocks=*/true);
                     progress.update(1);
                 }
             }
@@ -205,9 +226,59 @@ class SequenceRenderer final : public Renderer {
         progress.finish();
         for (const auto& w : written)
             job.filesWritten.insert(job.filesWritten.end(), w.begin(), w.end());
+        if (!job.options.manifestPath.empty()) {
+            ShardManifest m;
+            m.scenes = job.options.sceneFiles;
+            m.shard = ShardSpec{job.options.shardIndex, job.options.shardCount};
+            m.runBegin = runBegin;
+            m.runEnd = runEnd;
+            m.shardBegin = begin;
+            m.shardEnd = end;
+            m.host = hostName();
+            m.started = startedAt;
+            std::map<int64_t, ManifestFrame> byFrame;
+            for (int64_t i : skippedFrames) byFrame[i] = ManifestFrame{i, "skipped", 0, {}};
+            for (const auto& failed : job.failedFrames)
+                byFrame[failed.first] = ManifestFrame{failed.first, "failed", 0, {}};
+            std::map<int64_t, size_t> todo;
+            for (size_t k = 0; k < frames.size(); ++k) todo[frames[k].index] = k;
+            for (const FrameContext& f : shardFrames) {
+                ManifestFrame mf{f.index, "resumed", 0, {}};
+                auto it = todo.find(f.index);
+                if (it != todo.end()) {
+                    const double t = frameSeconds[it->second];
+                    mf.status = t < 0 ? "interrupted" : "rendered";
+                    mf.seconds = std::max(t, 0.0);
+                }
+                if (mf.status != "interrupted") {
+                    std::vector<std::string> paths = job.film.frameFiles(f);
+                    for (const std::string& p : job.integrator.frameFiles(f)) paths.push_back(p);
+                    for (const std::string& p : paths) {
+                        std::optional<ManifestFile> described = describeFile(p);
+                        if (!described) {
+                            mf.status = "failed";
+                            continue;
+                        }
+                        mf.files.push_back(*described);
+                    }
+                }
+                byFrame[f.index] = mf;
+            }
+            for (auto& entry : byFrame) m.frames.push_back(std::move(entry.second));
+            m.seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+            writeShardManifest(job.options.manifestPath, m);
+            Stats::instance().addFileWritten(job.options.manifestPath);
+        }
     }
 
   private:
+    static std::string hostName() {
+        char name[256] = {};
+        if (gethostname(name, sizeof name - 1) != 0) return "unknown";
+        return name;
+    }
+
     // The frames whose files (the film's and the integrator's) are not all there and whole;
     // the others are counted in job.framesResumed. A frame that writes no file at all is
     // always rendered.
