@@ -13,6 +13,9 @@
 #SBATCH --job-name=pbrt-sequence
 #SBATCH --requeue
 #SBATCH --open-mode=append
+# SIGTERM two minutes before a time limit, to the batch shell, which exec's pbrt: it finishes
+# the frames in flight and writes its manifest before Slurm's SIGKILL (KillWait).
+#SBATCH --signal=B:TERM@120
 set -euo pipefail
 
 if [ $# -lt 2 ]; then
@@ -23,16 +26,30 @@ scene=$(realpath "$1")
 outdir=$2
 shift 2
 
-index=${SLURM_ARRAY_TASK_ID:?"not a Slurm array task (run it with sbatch --array)"}
-if [ -n "${SLURM_ARRAY_TASK_COUNT:-}" ]; then
-  count=$SLURM_ARRAY_TASK_COUNT
+task=${SLURM_ARRAY_TASK_ID:?"not a Slurm array task (run it with sbatch --array)"}
+min=${SLURM_ARRAY_TASK_MIN:?} max=${SLURM_ARRAY_TASK_MAX:?}
+# The shard count: SHARDS if set (resubmitting a few tasks of a bigger array:
+# SHARDS=64 sbatch --array=5,17 ...), else the array's own range, which must then be whole
+# (--array=0-63 or 1-64; not 0-63:2 or 1,3,5, which would leave frames to no task).
+if [ -n "${SHARDS:-}" ]; then
+  count=$SHARDS
+  index=$task
 else
-  count=$(( SLURM_ARRAY_TASK_MAX - SLURM_ARRAY_TASK_MIN + 1 ))
+  count=$(( max - min + 1 ))
+  if [ -n "${SLURM_ARRAY_TASK_COUNT:-}" ] && [ "$SLURM_ARRAY_TASK_COUNT" != "$count" ]; then
+    echo "slurm-sequence: the array $min-$max has gaps or a step ($SLURM_ARRAY_TASK_COUNT tasks);" \
+      "set SHARDS=N to name the shard count" >&2
+    exit 2
+  fi
+  index=$(( task - min ))
 fi
-# Arrays that do not start at 0 (--array=1-8) still give shards 0..N-1.
-index=$(( index - ${SLURM_ARRAY_TASK_MIN:-0} ))
+if [ "$index" -lt 0 ] || [ "$index" -ge "$count" ]; then
+  echo "slurm-sequence: shard $index is not in 0..$((count - 1))" >&2
+  exit 2
+fi
 
-pbrt=${PBRT:-$(command -v pbrt || echo "${SLURM_SUBMIT_DIR:-.}/build/bin/pbrt")}
+pbrt=${PBRT:-$(command -v pbrt || echo "${SLURM_SUBMIT_DIR:-$PWD}/build/bin/pbrt")}
+pbrt=$(realpath "$pbrt")
 mkdir -p "$outdir"
 cd "$outdir"
 exec "$pbrt" --quiet --resume --shard "$index/$count" \

@@ -99,4 +99,4 @@ set_tests_properties(cli_cluster PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
 # scripts/slurm-sequence.sh; exit 77 (skipped, with the reason) where it cannot start.
 add_test(NAME cluster_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(cluster_slurm PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS cli RUN_SERIAL TRUE)
+set_tests_properties(cluster_slurm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS cli RUN_SERIAL TRUE)

@@ -349,6 +349,7 @@ int main(int argc, char** argv) {
             job.options.shardCount = options.shard.count;
             job.options.manifestPath = options.manifest;
             job.options.sceneFiles = options.scenes;
+            job.options.commandLine.assign(argv, argv + argc);
             const pbrt::ResolvedPlugin* renderer = loaded.find(pbrt::PluginCategory::Renderer);
             if ((options.shard.count > 1 || !options.manifest.empty()) && renderer &&
                 !renderer->module->info->providesCapability("sequence"))

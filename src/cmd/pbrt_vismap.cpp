@@ -506,6 +506,38 @@ std::vector<std::pair<int64_t, int64_t>> frameRanges(const std::vector<int64_t>&
     return out;
 }
 
+std::string shellQuoted(const std::string& a) {
+    if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_-./:=,+@%") == std::string::npos)
+        return a;
+    std::string q = "'";
+    for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+// The command that reruns shard `index` of a run: the recorded command line with --shard and
+// --manifest set for that shard and --resume added, in the recorded working directory.
+std::string rerunCommand(const pbrt::ShardManifest& recorded, int64_t index, int64_t count) {
+    std::vector<std::string> args = recorded.commandLine;
+    if (args.empty()) return "";
+    const std::string from = "-" + std::to_string(recorded.shard.index) + "-of-";
+    const std::string to = "-" + std::to_string(index) + "-of-";
+    bool resume = false;
+    for (size_t i = 1; i < args.size(); ++i) {
+        if (args[i] == "--resume") resume = true;
+        if (args[i] == "--shard" && i + 1 < args.size())
+            args[i + 1] = std::to_string(index) + "/" + std::to_string(count);
+        if (args[i] == "--manifest" && i + 1 < args.size()) {
+            const size_t at = args[i + 1].rfind(from);
+            if (at != std::string::npos) args[i + 1].replace(at, from.size(), to);
+        }
+    }
+    if (!resume) args.insert(args.begin() + 1, "--resume");
+    std::string line = "cd " + shellQuoted(recorded.workingDirectory) + " &&";
+    for (const std::string& a : args) line += " " + shellQuoted(a);
+    return line;
+}
+
 int verify(const std::vector<std::string>& paths) {
     namespace fs = std::filesystem;
     std::vector<std::string> manifests;
@@ -547,8 +579,19 @@ int verify(const std::vector<std::string>& paths) {
         slot = static_cast<int>(k);
     }
     std::vector<int64_t> rerun;
+    std::vector<int64_t> shardsToRerun;
     int64_t good = 0, skipped = 0;
     for (int64_t i = 0; i < count; ++i) {
+        const size_t rerunBefore = rerun.size();
+        struct MarkShard {
+            std::vector<int64_t>& rerun;
+            size_t before;
+            std::vector<int64_t>& shards;
+            int64_t index;
+            ~MarkShard() {
+                if (rerun.size() > before) shards.push_back(index);
+            }
+        } mark{rerun, rerunBefore, shardsToRerun, i};
         int64_t b, e;
         pbrt::shardRange(first.runBegin, first.runEnd, pbrt::ShardSpec{i, count}, &b, &e);
         const int slot = seen[static_cast<size_t>(i)];
@@ -561,11 +604,14 @@ int verify(const std::vector<std::string>& paths) {
         }
         const pbrt::ShardManifest& m = shards[static_cast<size_t>(slot)];
         const fs::path dir = fs::path(shardFiles[static_cast<size_t>(slot)]).parent_path();
-        if (m.shardBegin != b || m.shardEnd != e)
+        if (m.shardBegin != b || m.shardEnd != e) {
             problems.push_back("'" + shardFiles[static_cast<size_t>(slot)] + "' holds frames " +
                                std::to_string(m.shardBegin) + " to " + std::to_string(m.shardEnd) +
                                ", not the shard's " + std::to_string(b) + " to " +
                                std::to_string(e));
+            for (int64_t f = b; f < e; ++f) rerun.push_back(f);
+            continue;
+        }
         std::vector<const pbrt::ManifestFrame*> byFrame(
             static_cast<size_t>(std::max<int64_t>(e - b, 0)), nullptr);
         for (const pbrt::ManifestFrame& f : m.frames)
@@ -626,10 +672,13 @@ int verify(const std::vector<std::string>& paths) {
         list += (list.empty() ? "" : ", ") + std::to_string(r.first) +
                 (r.second - r.first > 1 ? "-" + std::to_string(r.second - 1) : "");
     std::cout << "frames to rerun: " << list << "\n";
-    std::string scenes;
-    for (const std::string& sc : first.scenes) scenes += " " + sc;
-    for (const auto& r : frameRanges(rerun))
-        std::cout << "  pbrt --resume --frames " << r.first << ":" << r.second << scenes << "\n";
+    std::cout << "to rerun them (each shard's own command, as its manifest recorded it):\n";
+    for (int64_t i : shardsToRerun) {
+        const int slot = seen[static_cast<size_t>(i)];
+        const std::string command =
+            rerunCommand(slot >= 0 ? shards[static_cast<size_t>(slot)] : first, i, count);
+        if (!command.empty()) std::cout << "  " << command << "\n";
+    }
     return 1;
 }
 

@@ -34,10 +34,15 @@ void parallelFor(int64_t count, const std::function<void(int64_t)>& body) {
         for (int64_t i = 0; i < count; ++i) body(i);
         return;
     }
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, count, 1),
-                      [&](const tbb::blocked_range<int64_t>& r) {
-                          for (int64_t i = r.begin(); i != r.end(); ++i) body(i);
-                      });
+    // Isolated: a thread waiting for this loop's tasks takes no unrelated outer task, so a
+    // body that runs once per object under std::call_once (and loops in parallel inside it)
+    // cannot be re-entered on the same thread while it waits.
+    tbb::this_task_arena::isolate([&] {
+        tbb::parallel_for(tbb::blocked_range<int64_t>(0, count, 1),
+                          [&](const tbb::blocked_range<int64_t>& r) {
+                              for (int64_t i = r.begin(); i != r.end(); ++i) body(i);
+                          });
+    });
 }
 
 }  // namespace pbrt

@@ -22,6 +22,7 @@ struct RenderOptions {
     // --manifest FILE: the shard's manifest (core/shard.h); empty = none.
     std::string manifestPath;
     std::vector<std::string> sceneFiles;  // for the manifest
+    std::vector<std::string> commandLine;  // argv, for the manifest (to rerun the shard)
 };
 
 struct RenderJob {

@@ -34,6 +34,9 @@ std::optional<ShardSpec> parseShard(const std::string& text, std::string* error)
     if (!number(text.substr(0, slash), &s.index) || !number(text.substr(slash + 1), &s.count))
         return fail("needs whole numbers I/N, not '" + text + "'");
     if (s.count < 1 || s.index >= s.count) return fail("needs 0 <= I < N, not '" + text + "'");
+    // shardRange multiplies frame counts (below 2^40) by indices: at most 2^20 shards.
+    if (s.count > (int64_t(1) << 20))
+        return fail("allows at most 1048576 shards, not '" + text + "'");
     return s;
 }
 
@@ -86,6 +89,10 @@ void writeShardManifest(const std::string& path, ShardManifest m) {
     out << "run_frames\t" << m.runBegin << "\t" << m.runEnd << "\n";
     out << "shard_frames\t" << m.shardBegin << "\t" << m.shardEnd << "\n";
     out << "host\t" << m.host << "\n";
+    out << "cwd\t" << m.workingDirectory << "\n";
+    out << "command";
+    for (const std::string& a : m.commandLine) out << "\t" << a;
+    out << "\n";
     out << "started\t" << m.started << "\n";
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%.3f", m.seconds);
@@ -159,10 +166,14 @@ ShardManifest readShardManifest(const std::string& path) {
             m.shardBegin = integer(f[1]);
             m.shardEnd = integer(f[2]);
             sawFrames = true;
-        } else if (key == "host" && f.size() == 2) {
-            m.host = f[1];
-        } else if (key == "started" && f.size() == 2) {
-            m.started = f[1];
+        } else if (key == "host" && f.size() <= 2) {  // an empty value has no field
+            m.host = f.size() == 2 ? f[1] : "";
+        } else if (key == "cwd" && f.size() <= 2) {
+            m.workingDirectory = f.size() == 2 ? f[1] : "";
+        } else if (key == "command") {
+            m.commandLine.assign(f.begin() + 1, f.end());
+        } else if (key == "started" && f.size() <= 2) {
+            m.started = f.size() == 2 ? f[1] : "";
         } else if (key == "seconds" && f.size() == 2) {
             m.seconds = std::atof(f[1].c_str());
         } else if (key == "frame" && f.size() >= 4 && (f.size() - 4) % 3 == 0) {
@@ -170,10 +181,10 @@ ShardManifest readShardManifest(const std::string& path) {
             frame.frame = integer(f[1]);
             frame.status = f[2];
             if (frame.status != "rendered" && frame.status != "resumed" &&
-                frame.status != "skipped" && frame.status != "failed")
+                frame.status != "skipped" && frame.status != "failed" &&
+                frame.status != "interrupted")
                 fail("frame status '" + frame.status +
-                     "' is not rendered, resumed, skipped or "
-                     "failed");
+                     "' is not rendered, resumed, skipped, failed or interrupted");
             frame.seconds = std::atof(f[3].c_str());
             for (size_t k = 4; k + 2 < f.size(); k += 3) {
                 ManifestFile file;

@@ -12,15 +12,17 @@
 //     run_frames	<begin>	<end>		the whole run's frames (all shards)
 //     shard_frames	<begin>	<end>		this shard's
 //     host	<hostname>
+//     cwd	<working directory of the run>
+//     command	<argument>	<argument>...	(the pbrt command line, for rerunning the shard)
 //     started	<UTC time, ISO 8601>
 //     seconds	<wall-clock seconds of the shard>
 //     frame	<i>	<status>	<seconds>	[<path>	<bytes>	<FNV-1a 64, 16 hex
 //     digits>]... end
 // status is rendered, resumed (complete from an earlier run), skipped (a vertex with no
-// normal: no frame, not an error) or failed; paths are relative to the manifest's directory
-// (or absolute when they are not below it); the hash is the 64-bit FNV-1a of the whole file
-// (not a CRC-32: a vismap ends with its own CRC, so a CRC-32 of the whole file is the same
-// constant for every vismap).
+// normal: no frame, not an error), failed, or interrupted (a signal stopped the shard first); paths
+// are relative to the manifest's directory (or absolute when they are not below it); the hash is
+// the 64-bit FNV-1a of the whole file (not a CRC-32: a vismap ends with its own CRC, so a CRC-32 of
+// the whole file is the same constant for every vismap).
 #pragma once
 
 #include <cstdint>
@@ -49,7 +51,7 @@ struct ManifestFile {
 
 struct ManifestFrame {
     int64_t frame = 0;
-    std::string status;  // rendered, resumed, skipped, failed
+    std::string status;  // rendered, resumed, skipped, failed, interrupted
     double seconds = 0;
     std::vector<ManifestFile> files;
 };
@@ -58,7 +60,8 @@ struct ShardManifest {
     std::vector<std::string> scenes;
     ShardSpec shard;
     int64_t runBegin = 0, runEnd = 0, shardBegin = 0, shardEnd = 0;
-    std::string host, started;
+    std::string host, started, workingDirectory;
+    std::vector<std::string> commandLine;  // argv of the run (argv[0] first)
     double seconds = 0;
     std::vector<ManifestFrame> frames;
 };

@@ -20,7 +20,7 @@ namespace pbrt::prt {
 std::vector<ParamSpec> relightParamSpecs() {
     return {
         {"integer", "lmax", "4",
-         "spherical harmonics: bands 0..lmax, (lmax + 1)^2 coefficients (pbrt-v2); 2 to 11"},
+         "spherical harmonics: bands 0..lmax, (lmax + 1)^2 coefficients (pbrt-v2); 1 to 11"},
         {"integer", "nsamples", "512",
          "visibility rays per vertex (pbrt-v2): hemicube resolution R = the smallest even R with "
          "3 R^2 >= nsamples"},

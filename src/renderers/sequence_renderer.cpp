@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -235,6 +236,9 @@ class SequenceRenderer final : public Renderer {
             m.shardBegin = begin;
             m.shardEnd = end;
             m.host = hostName();
+            std::error_code cwdError;
+            m.workingDirectory = std::filesystem::current_path(cwdError).string();
+            m.commandLine = job.options.commandLine;
             m.started = startedAt;
             std::map<int64_t, ManifestFrame> byFrame;
             for (int64_t i : skippedFrames) byFrame[i] = ManifestFrame{i, "skipped", 0, {}};

@@ -7,7 +7,6 @@ same through a real Slurm.)
 Run by ctest with PBRT, PBRT_VISMAP and PBRT_SOURCE_DIR set."""
 import filecmp
 import os
-import shlex
 import subprocess
 import tempfile
 import unittest
@@ -58,20 +57,20 @@ class Shards(unittest.TestCase):
             self.assertEqual(r.returncode, 1)
             self.assertIn("frames to rerun: 5, 50, 80-119", r.stdout)
             self.assertIn("shard 2 of 3 has no manifest", r.stdout)
-            # The commands it prints (with --manifest of their own) repair the set.
-            commands = [l.strip() for l in r.stdout.splitlines() if l.strip().startswith("pbrt ")]
+            # The commands it prints (each shard's own, with --resume) repair the set and
+            # rewrite the shards' manifests, shard 2's included.
+            commands = [l.strip() for l in r.stdout.splitlines() if l.strip().startswith("cd ")]
             self.assertEqual(len(commands), 3, r.stdout)
+            self.assertIn("--shard 2/3", commands[2])
+            self.assertIn("shard-2-of-3.manifest", commands[2])
             for c in commands:
-                args = shlex.split(c)[1:]
-                self.assertEqual(pbrt(args, shards).returncode, 0, c)
+                done = subprocess.run(c, shell=True, capture_output=True, text=True, timeout=300)
+                self.assertEqual(done.returncode, 0, c + "\n" + done.stderr)
             for f in files:
                 self.assertTrue(filecmp.cmp(os.path.join(single, f), os.path.join(shards, f),
                                             shallow=False), f)
-            # Shard 2's manifest is written again by its own rerun.
-            r = pbrt(["--frames", FRAMES, "--shard", "2/3", "--resume", "--manifest",
-                      "shard-2-of-3.manifest", SCENE], shards)
-            self.assertEqual(r.returncode, 0, r.stderr)
-            self.assertEqual(verify(shards).returncode, 0)
+            r = verify(shards)
+            self.assertEqual(r.returncode, 0, r.stdout)
 
     def test_usage_errors(self):
         with tempfile.TemporaryDirectory() as d:

@@ -30,10 +30,21 @@ done
 
 T=$(mktemp -d /tmp/pbrt-slurm.XXXXXX)
 cleanup() {
+  scancel --user=root >/dev/null 2>&1
+  pids=""
   for pid in "$T"/slurmd.pid "$T"/slurmctld.pid "$T"/munge/munged.pid; do
-    [ -f "$pid" ] && kill "$(cat "$pid")" 2>/dev/null
+    [ -f "$pid" ] && pids="$pids $(cat "$pid")"
   done
-  sleep 1
+  # The daemons started here, by pid file or, before one is written, by their config path.
+  pids="$pids $(pgrep -f "$T" 2>/dev/null | tr '\n' ' ')"
+  for pid in $pids; do kill "$pid" 2>/dev/null; done
+  for _ in $(seq 20); do
+    alive=""
+    for pid in $pids; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ -z "$alive" ] && break
+    sleep 0.25
+  done
+  for pid in $pids; do kill -9 "$pid" 2>/dev/null; done
   rm -rf "$T"
 }
 trap cleanup EXIT
@@ -99,13 +110,14 @@ mkdir -p "$T/single"
 (cd "$T/single" && "$pbrt" --quiet --frames $frames "$scene") || fail "the single run failed"
 
 # The array: four shards.
-PBRT=$pbrt sbatch --wait --array=0-3 --output="$T/task-%a.log" \
+PBRT=$pbrt timeout 200 sbatch --wait --array=0-3 --output="$T/task-%a.log" \
   "$src/scripts/slurm-sequence.sh" "$scene" "$T/shards" --frames $frames >/dev/null ||
   fail "the job array failed"
 "$vismap" verify "$T/shards" > "$T/verify.log" || fail "verify found frames to rerun"
 cat "$T/verify.log"
 single=$(cd "$T/single" && ls *.vismap | sort)
 sharded=$(cd "$T/shards" && ls *.vismap | sort)
+[ "$(echo "$single" | wc -w)" = 200 ] || fail "the single run wrote $(echo "$single" | wc -w) vismaps, not 200"
 [ "$single" = "$sharded" ] || fail "the shards wrote other files than the single run"
 for f in $single; do
   cmp -s "$T/single/$f" "$T/shards/$f" || fail "$f differs from the single run's"
@@ -118,7 +130,7 @@ rm "$T/shards/default.60.vismap"
 printf 'x' >> "$T/shards/default.130.vismap"
 if "$vismap" verify "$T/shards" > "$T/verify2.log"; then fail "verify missed the damage"; fi
 grep -q "frames to rerun: 60, 130" "$T/verify2.log" || fail "verify did not name frames 60 and 130: $(cat "$T/verify2.log")"
-PBRT=$pbrt sbatch --wait --array=0-3 --output="$T/task2-%a.log" \
+PBRT=$pbrt timeout 200 sbatch --wait --array=0-3 --output="$T/task2-%a.log" \
   "$src/scripts/slurm-sequence.sh" "$scene" "$T/shards" --frames $frames >/dev/null ||
   fail "the second job array failed"
 "$vismap" verify "$T/shards" || fail "verify after the rerun"

@@ -74,7 +74,12 @@ TEST(Shard, ManifestRoundTripsWithHashesAndRelativePaths) {
     m.host = "node";
     m.started = utcTimestamp();
     m.seconds = 1.5;
-    m.frames = {{50, "rendered", 0.25, {*f}}, {51, "skipped", 0, {}}, {52, "failed", 0, {}}};
+    m.workingDirectory = "/work dir";
+    m.commandLine = {"pbrt", "--shard", "2/5", "--manifest", "m.manifest", "scene.pbrt"};
+    m.frames = {{50, "rendered", 0.25, {*f}},
+                {51, "skipped", 0, {}},
+                {52, "failed", 0, {}},
+                {53, "interrupted", 0, {}}};
     const std::string path = temp("m.manifest");
     writeShardManifest(path, m);
     const ShardManifest r = readShardManifest(path);
@@ -83,7 +88,10 @@ TEST(Shard, ManifestRoundTripsWithHashesAndRelativePaths) {
     EXPECT_EQ(r.shard.count, 5);
     EXPECT_EQ(r.runBegin, 10);
     EXPECT_EQ(r.shardEnd, 70);
-    ASSERT_EQ(r.frames.size(), 3u);
+    ASSERT_EQ(r.frames.size(), 4u);
+    EXPECT_EQ(r.frames[3].status, "interrupted");  // a signal stopped the shard first
+    EXPECT_EQ(r.workingDirectory, "/work dir");
+    EXPECT_EQ(r.commandLine, m.commandLine);
     EXPECT_EQ(r.frames[0].status, "rendered");
     ASSERT_EQ(r.frames[0].files.size(), 1u);
     // Recorded relative to the manifest's directory (both are in TempDir).

@@ -57,6 +57,14 @@ class DiffusePrtIntegrator final : public ShadingIntegrator {
             relit_result_ = prt::relightVertices(scene, shading(), *env, options_);
             Stats::instance().setValue("prt_vertices_flipped",
                                        std::to_string(relit_result_.verticesFlipped));
+            if (relit_result_.verticesFlipped > 0)
+                diagnostics_.warning(
+                    SourceLocation{},
+                    "diffuseprt: " + std::to_string(relit_result_.verticesFlipped) + " of " +
+                        std::to_string(relit_result_.vertices) +
+                        " vertex normals saw under half of the sky, and less than their other "
+                        "side does, and were turned ('string orientation' \"file\" keeps them as "
+                        "the mesh gives them)");
             if (relit_result_.materialsWithoutDiffuse)
                 diagnostics_.warningOnce("prt-material", SourceLocation{},
                                          "diffuseprt: a material with no diffuse part is "

@@ -100,9 +100,31 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
             baseEnvironment_ = *env;
             environment_ = *env;
             environment_.lightToWorld = options_.rotation * env->lightToWorld;
+            if (shading().lights().size() > shading().infiniteLights().size())
+                diagnostics_.warningOnce("prt-lights", location_,
+                                         "opengl_prt: only the infinite light is part of the "
+                                         "transfer; the scene's other lights are left out");
             relit_result_ = prt::relightVertices(scene, shading(), *env, options_);
+            if (relit_result_.materialsWithoutDiffuse)
+                diagnostics_.warningOnce("prt-material", location_,
+                                         "opengl_prt: a material with no diffuse part is relit "
+                                         "as a diffuse reflectance of 0.5");
+            const auto projectStart = std::chrono::steady_clock::now();
+            lighting_ = prt::lightingCoefficients(*env, options_);
+            setSeconds(
+                "prt_lighting_projection_seconds",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - projectStart)
+                    .count());
             Stats::instance().setValue("prt_vertices_flipped",
                                        std::to_string(relit_result_.verticesFlipped));
+            if (relit_result_.verticesFlipped > 0)
+                diagnostics_.warning(
+                    SourceLocation{},
+                    "opengl_prt: " + std::to_string(relit_result_.verticesFlipped) + " of " +
+                        std::to_string(relit_result_.vertices) +
+                        " vertex normals saw under half of the sky, and less than their other "
+                        "side does, and were turned ('string orientation' \"file\" keeps them as "
+                        "the mesh gives them)");
             std::string report;
             context_ = GlContext::create(backend_, &report);
             if (!context_)
@@ -122,7 +144,9 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
         // vertex, one draw and one readback.
         using Clock = std::chrono::steady_clock;
         const Clock::time_point start = Clock::now();
-        prt::applyLighting(relit_result_, prt::lightingCoefficients(baseEnvironment_, options_));
+        // (The environment and its rotation are fixed for the run: its coefficients are
+        // projected once, when the transfer is computed; each frame sums them per vertex.)
+        prt::applyLighting(relit_result_, lighting_);
         const Clock::time_point lit = Clock::now();
         PerspectiveView view = view_;
         view.cameraToWorld = frame.cameraToWorld;
@@ -144,8 +168,12 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
             if (rays.weights[i] == 0.0f) continue;
             const int x = static_cast<int>(std::floor(block.samples[i].imageX * supersample_));
             const int y = static_cast<int>(std::floor(block.samples[i].imageY * supersample_));
-            if (x < 0 || y < 0 || x >= view_.width || y >= view_.height) continue;
-            const glm::vec4& p = image_[static_cast<size_t>(y) * view_.width + x];
+            if (x < 0 || y < 0) continue;
+            // imageX = x + u can round up to the next pixel's edge: the last texel, not none.
+            const int xc = std::min(x, view_.width - 1), yc = std::min(y, view_.height - 1);
+            if (xc != x && x > view_.width) continue;
+            if (yc != y && y > view_.height) continue;
+            const glm::vec4& p = image_[static_cast<size_t>(yc) * view_.width + xc];
             glm::vec3 v =
                 p.a > 0 ? glm::vec3(p)
                         : glm::vec3(prt::environmentRadiance(
@@ -175,6 +203,7 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
     std::once_flag relit_;
     prt::Environment baseEnvironment_, environment_;  // as the scene has it; rotated
     prt::RelightResult relit_result_;
+    std::vector<glm::dvec3> lighting_;  // the environment's coefficients (rotated)
     std::unique_ptr<GlContext> context_;
     std::unique_ptr<GlMeshImageRenderer> renderer_;
     std::vector<glm::vec4> image_;
