@@ -141,14 +141,26 @@ RelightResult relightVertices(const Scene& scene, const ShadingScene& shading,
     const int R = o.resolution;
     std::atomic<int64_t> rays{0}, relit{0}, noNormal{0}, stored{0}, flippedCount{0};
     std::atomic<bool> noDiffuse{false};
+    // One parallel loop over every vertex of every mesh (prt-teapot is 2,256 meshes of three
+    // vertices: a loop per mesh would run one at a time).
+    std::vector<std::vector<glm::dvec3>> allNormals(g.meshes.size());
+    std::vector<int64_t> first(g.meshes.size() + 1, 0);
     for (size_t m = 0; m < g.meshes.size(); ++m) {
-        const TriangleMesh& mesh = g.meshes[m];
-        const std::vector<glm::dvec3> normals = vertexNormals(mesh);
-        out.radiance[m].assign(mesh.positions.size(), glm::vec3(0.0f));
-        out.albedo[m].assign(mesh.positions.size(), glm::vec3(0.0f));
-        out.transfer[m].assign(mesh.positions.size(), VertexTransfer{});
-        const Material& material = shading.materialOfMesh(static_cast<int>(m));
-        parallelFor(static_cast<int64_t>(mesh.positions.size()), [&](int64_t v) {
+        const size_t n = g.meshes[m].positions.size();
+        allNormals[m] = vertexNormals(g.meshes[m]);
+        out.radiance[m].assign(n, glm::vec3(0.0f));
+        out.albedo[m].assign(n, glm::vec3(0.0f));
+        out.transfer[m].assign(n, VertexTransfer{});
+        first[m + 1] = first[m] + static_cast<int64_t>(n);
+    }
+    {
+        parallelFor(first.back(), [&](int64_t flat) {
+            const size_t m = static_cast<size_t>(
+                std::upper_bound(first.begin(), first.end(), flat) - first.begin() - 1);
+            const int64_t v = flat - first[m];
+            const TriangleMesh& mesh = g.meshes[m];
+            const std::vector<glm::dvec3>& normals = allNormals[m];
+            const Material& material = shading.materialOfMesh(static_cast<int>(m));
             const glm::dvec3 fileNormal = normals[static_cast<size_t>(v)];
             if (!(glm::length(fileNormal) > 0)) {
                 ++noNormal;
@@ -273,11 +285,16 @@ std::vector<glm::dvec3> lightingCoefficients(const Environment& environment,
 }
 
 void applyLighting(RelightResult& relit, const std::vector<glm::dvec3>& lighting) {
-    for (size_t m = 0; m < relit.transfer.size(); ++m) {
-        const std::vector<VertexTransfer>& transfer = relit.transfer[m];
-        std::vector<glm::vec3>& radiance = relit.radiance[m];
-        parallelFor(static_cast<int64_t>(transfer.size()), [&](int64_t v) {
-            const VertexTransfer& t = transfer[static_cast<size_t>(v)];
+    std::vector<int64_t> first(relit.transfer.size() + 1, 0);
+    for (size_t m = 0; m < relit.transfer.size(); ++m)
+        first[m + 1] = first[m] + static_cast<int64_t>(relit.transfer[m].size());
+    {
+        parallelFor(first.back(), [&](int64_t flat) {
+            const size_t m = static_cast<size_t>(
+                std::upper_bound(first.begin(), first.end(), flat) - first.begin() - 1);
+            const int64_t v = flat - first[m];
+            std::vector<glm::vec3>& radiance = relit.radiance[m];
+            const VertexTransfer& t = relit.transfer[m][static_cast<size_t>(v)];
             glm::dvec3 sum(0.0);
             for (size_t k = 0; k < t.index.size(); ++k)
                 if (t.index[k] < lighting.size())
