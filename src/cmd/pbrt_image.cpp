@@ -90,8 +90,8 @@ int diff(const std::string& a, const std::string& b, bool json, double clampTo) 
         for (int c = 0; c < 3; ++c) {
             const double d = static_cast<double>(img.pixels[i][c]) - ref.pixels[i][c];
             if (!std::isfinite(d)) {
-                std::cerr << "pbrt-image: error: pixel " << i % ref.width << ", "
-                          << i / ref.width << " is not finite in one of the images\n";
+                std::cerr << "pbrt-image: error: pixel " << i % ref.width << ", " << i / ref.width
+                          << " is not finite in one of the images\n";
                 return 1;
             }
             squared += d * d;
@@ -108,15 +108,16 @@ int diff(const std::string& a, const std::string& b, bool json, double clampTo) 
     const double relative = meanRef != 0 ? rmse / std::abs(meanRef) : 0;
     const double meanAbs = n ? absolute / static_cast<double>(n) : 0;
     if (json) {
-        std::printf("{\"rmse\": %.9g, \"relative_rmse\": %.9g, \"mean_abs\": %.9g, "
-                    "\"max_abs\": %.9g, \"reference_mean\": %.9g, \"pixels\": %zu, "
-                    "\"pixels_differing\": %zu}\n",
-                    rmse, relative, meanAbs, largest, meanRef, ref.pixels.size(), differing);
+        std::printf(
+            "{\"rmse\": %.9g, \"relative_rmse\": %.9g, \"mean_abs\": %.9g, "
+            "\"max_abs\": %.9g, \"reference_mean\": %.9g, \"pixels\": %zu, "
+            "\"pixels_differing\": %zu}\n",
+            rmse, relative, meanAbs, largest, meanRef, ref.pixels.size(), differing);
     } else {
-        std::printf("rmse %.6g (%.4g%% of the reference mean %.6g), mean |d| %.6g, max |d| %.6g, "
-                    "%zu of %zu pixels differ\n",
-                    rmse, 100 * relative, meanRef, meanAbs, largest, differing,
-                    ref.pixels.size());
+        std::printf(
+            "rmse %.6g (%.4g%% of the reference mean %.6g), mean |d| %.6g, max |d| %.6g, "
+            "%zu of %zu pixels differ\n",
+            rmse, 100 * relative, meanRef, meanAbs, largest, differing, ref.pixels.size());
     }
     return 0;
 }

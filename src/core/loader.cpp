@@ -242,11 +242,11 @@ const char* defaultPluginName(PluginCategory category) {
 
 int guessPbrtVersion(const SceneDescription& d) {
     static const char* const kV4Materials[] = {
-        "diffuse",   "coateddiffuse",       "conductor",     "dielectric", "coatedconductor",
-        "thindielectric", "diffusetransmission", "measured_v4"};
+        "diffuse",         "coateddiffuse",  "conductor",           "dielectric",
+        "coatedconductor", "thindielectric", "diffusetransmission", "measured_v4"};
     if (!d.colorSpace.empty() || !d.options.empty()) return 4;
-    if (d.film.given() && (d.film.name == "rgb" || d.film.name == "gbuffer" ||
-                           d.film.name == "spectral"))
+    if (d.film.given() &&
+        (d.film.name == "rgb" || d.film.name == "gbuffer" || d.film.name == "spectral"))
         return 4;
     for (const MaterialDesc& m : d.materials)
         for (const char* v4 : kV4Materials)
@@ -282,19 +282,18 @@ void checkParameters(const ParamSet& params, const PluginInfo& info,
         const bool spectral = p.type == ParamType::RGB || p.type == ParamType::XYZ ||
                               p.type == ParamType::Blackbody || p.type == ParamType::Spectrum;
         // "float texture" and "spectrum texture" (materials) take a value or a named texture.
-        bool compatible = written == s->type || (s->type == "float" && written == "integer") ||
-                          (s->type == "string" && written == "texture") ||
-                          (s->type == "spectrum" &&
-                           (spectral || written == "float" || written == "integer")) ||
-                          (s->type == "spectrum texture" &&
-                           (spectral || written == "texture" || written == "float" ||
-                            written == "integer")) ||
-                          (s->type == "float texture" &&
-                           (written == "float" || written == "integer" || written == "texture"));
+        bool compatible =
+            written == s->type || (s->type == "float" && written == "integer") ||
+            (s->type == "string" && written == "texture") ||
+            (s->type == "spectrum" && (spectral || written == "float" || written == "integer")) ||
+            (s->type == "spectrum texture" &&
+             (spectral || written == "texture" || written == "float" || written == "integer")) ||
+            (s->type == "float texture" &&
+             (written == "float" || written == "integer" || written == "texture"));
         if (!compatible)
             throwSceneError(p.location, "parameter '" + p.declaration() + "' of " +
-                                            info.nounText() + " '" + info.name +
-                                            "' must be '" + s->type + " " + s->name + "'");
+                                            info.nounText() + " '" + info.name + "' must be '" +
+                                            s->type + " " + s->name + "'");
     }
     for (const ParamSpec& s : info.params)
         if (s.required && !params.has(s.name))

@@ -37,10 +37,10 @@ struct Bounds3 {
 
 // Where a piece of geometry came from.
 struct ShapeOrigin {
-    int shapeIndex = -1;     // index into SceneDescription::shapes; -1 for instanced shapes
-    int instanceIndex = -1;  // index into SceneDescription::instances, or -1
+    int shapeIndex = -1;        // index into SceneDescription::shapes; -1 for instanced shapes
+    int instanceIndex = -1;     // index into SceneDescription::instances, or -1
     int objectShapeIndex = -1;  // for instanced shapes: index into the object's shapes
-    std::string type;        // "trianglemesh", "plymesh", "sphere", ...
+    std::string type;           // "trianglemesh", "plymesh", "sphere", ...
     SourceLocation location;
 };
 

@@ -21,7 +21,7 @@ struct RenderOptions {
     int64_t shardIndex = 0, shardCount = 1;
     // --manifest FILE: the shard's manifest (core/shard.h); empty = none.
     std::string manifestPath;
-    std::vector<std::string> sceneFiles;  // for the manifest
+    std::vector<std::string> sceneFiles;   // for the manifest
     std::vector<std::string> commandLine;  // argv, for the manifest (to rerun the shard)
 };
 

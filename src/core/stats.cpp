@@ -116,8 +116,7 @@ std::string Stats::toJson(double seconds) const {
     out += "  \"texels_computed\": " + std::to_string(texelsComputed.load()) + ",\n";
     out += "  \"faces_rendered\": " + std::to_string(facesRendered.load()) + ",\n";
     out += "  \"rays_blocked\": " + std::to_string(raysBlocked.load()) + ",\n";
-    out += "  \"shading_samples_dropped\": " + std::to_string(shadingSamplesDropped.load()) +
-           ",\n";
+    out += "  \"shading_samples_dropped\": " + std::to_string(shadingSamplesDropped.load()) + ",\n";
     out += "  \"accelerator_built\": " + std::string(acceleratorBuilt ? "true" : "false") + ",\n";
     out += "  \"frames\": " + std::to_string(frames.load()) + ",\n";
     out += "  \"files_read\": " + jsonList(filesRead_) + ",\n";

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include <glm/geometric.hpp>
 
@@ -267,9 +268,59 @@ RelightResult relightVertices(const Scene& scene, const ShadingScene& shading,
         relit > 0 ? static_cast<size_t>(stored / std::max<int64_t>(relit, 1)) : 0;
     Stats::instance().raysTraced += out.rays;
     out.transferSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+    const Clock::time_point projectStart = Clock::now();
+    out.lighting = lightingCoefficients(environment, o);
     const Clock::time_point relightStart = Clock::now();
-    applyLighting(out, lightingCoefficients(environment, o));
+    applyLighting(out, out.lighting);
+    out.lightingSeconds = std::chrono::duration<double>(relightStart - projectStart).count();
     out.relightSeconds = std::chrono::duration<double>(Clock::now() - relightStart).count();
+    return out;
+}
+
+RelitScene relightScene(const Scene& scene, const ShadingScene& shading,
+                        const RelightOptions& options, const std::string& integrator,
+                        const SourceLocation& where, Diagnostics& diag) {
+    RelitScene out;
+    std::optional<Environment> env = environmentOf(shading);
+    if (!env) {
+        diag.warning(where, integrator +
+                                " relights by the scene's infinite light, and it has none: the "
+                                "surfaces are black");
+        env = Environment{};
+        env->scale = glm::dvec3(0.0);
+    }
+    if (shading.lights().size() > shading.infiniteLights().size())
+        diag.warningOnce("prt-lights", where,
+                         integrator +
+                             ": only the infinite light is part of the transfer; the "
+                             "scene's other lights are left out");
+    out.environment = *env;
+    out.rotated = *env;
+    out.rotated.lightToWorld = options.rotation * env->lightToWorld;
+    out.relit = relightVertices(scene, shading, *env, options);
+    const RelightResult& r = out.relit;
+    if (r.verticesFlipped > 0)
+        diag.warning(where, integrator + ": " + std::to_string(r.verticesFlipped) + " of " +
+                                std::to_string(r.vertices) +
+                                " vertex normals saw under half of the sky, and less than their "
+                                "other side does, and were turned ('string orientation' "
+                                "\"file\" keeps them as the mesh gives them)");
+    if (r.materialsWithoutDiffuse)
+        diag.warningOnce("prt-material", where,
+                         integrator +
+                             ": a material with no diffuse part is relit as a diffuse "
+                             "reflectance of 0.5");
+    Stats& stats = Stats::instance();
+    auto seconds = [](double s) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.6f", s);
+        return std::string(text);
+    };
+    stats.setValue("prt_vertices", std::to_string(r.vertices));
+    stats.setValue("prt_vertices_flipped", std::to_string(r.verticesFlipped));
+    stats.setValue("prt_transfer_values_per_vertex", std::to_string(r.transferValuesPerVertex));
+    stats.setValue("prt_transfer_seconds", seconds(r.transferSeconds));
+    stats.setValue("prt_lighting_projection_seconds", seconds(r.lightingSeconds));
     return out;
 }
 

@@ -56,6 +56,8 @@ struct RelightResult {
     size_t transferValuesPerVertex = 0;  // SH: order^2; Haar: the mean nonzero count
     double transferSeconds = 0, relightSeconds = 0;
     bool materialsWithoutDiffuse = false;  // some mesh's material has no diffuse part (0.5 used)
+    std::vector<glm::dvec3> lighting;      // the coefficients the radiance was lit with
+    double lightingSeconds = 0;            // projecting the environment into them
 };
 
 // The parameters both PRT integrators take (the rows of their tables) and the options from them.
@@ -79,6 +81,20 @@ std::vector<glm::dvec3> lightingCoefficients(const Environment& environment,
 // Radiance of every vertex for new lighting coefficients (what a relit frame costs on the CPU:
 // one sparse dot product per vertex).
 void applyLighting(RelightResult& relit, const std::vector<glm::dvec3>& lighting);
+
+// What both PRT integrators do before their first frame: the scene's infinite light (or
+// black, with a warning), relightVertices, warnings for what the transfer leaves out (other
+// lights, materials with no diffuse part, normals turned) naming `integrator`, and the
+// figures in Stats (prt_vertices, prt_vertices_flipped, prt_transfer_values_per_vertex,
+// prt_transfer_seconds, prt_lighting_projection_seconds).
+struct RelitScene {
+    RelightResult relit;
+    Environment environment;  // as the scene has it
+    Environment rotated;      // with the options' rotation: what escaping rays see
+};
+RelitScene relightScene(const Scene& scene, const ShadingScene& shading,
+                        const RelightOptions& options, const std::string& integrator,
+                        const SourceLocation& where, Diagnostics& diagnostics);
 
 // The radiance at a surface point from the per-vertex radiance: barycentric interpolation on
 // its triangle; for a hit on an exact sphere or disk, on the triangle of its tessellation that

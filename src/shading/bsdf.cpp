@@ -6,11 +6,21 @@
 namespace pbrt {
 
 namespace {
-inline float cosTheta(const glm::vec3& w) { return w.z; }
-inline float cos2Theta(const glm::vec3& w) { return w.z * w.z; }
-inline float sin2Theta(const glm::vec3& w) { return std::max(0.0f, 1 - cos2Theta(w)); }
-inline float tan2Theta(const glm::vec3& w) { return sin2Theta(w) / cos2Theta(w); }
-inline bool sameHemisphere(const glm::vec3& a, const glm::vec3& b) { return a.z * b.z > 0; }
+inline float cosTheta(const glm::vec3& w) {
+    return w.z;
+}
+inline float cos2Theta(const glm::vec3& w) {
+    return w.z * w.z;
+}
+inline float sin2Theta(const glm::vec3& w) {
+    return std::max(0.0f, 1 - cos2Theta(w));
+}
+inline float tan2Theta(const glm::vec3& w) {
+    return sin2Theta(w) / cos2Theta(w);
+}
+inline bool sameHemisphere(const glm::vec3& a, const glm::vec3& b) {
+    return a.z * b.z > 0;
+}
 }  // namespace
 
 float fresnelDielectric(float cosI, float eta) {
@@ -259,8 +269,8 @@ bool BSDF::sample(const glm::vec3& woWorld, float uLobe, const glm::vec2& u, boo
     if (n == 0) return false;
     const int pick = std::min(static_cast<int>(uLobe * static_cast<float>(n)), n - 1);
     // The rest of uLobe, rescaled: the glass lobe's reflect-or-refract choice.
-    const float uExtra = std::min(uLobe * static_cast<float>(n) - static_cast<float>(pick),
-                                  0.99999994f);
+    const float uExtra =
+        std::min(uLobe * static_cast<float>(n) - static_cast<float>(pick), 0.99999994f);
     const Lobe& lobe = lobes_[candidates[pick]];
     const glm::vec3 wo = frame_.toLocal(woWorld);
     if (wo.z == 0) return false;

@@ -25,7 +25,7 @@ RGB fresnelConductor(float cosI, const RGB& eta, const RGB& k);
 // Trowbridge-Reitz (GGX) microfacet distribution, isotropic.
 struct TrowbridgeReitz {
     float alpha = 0.1f;
-    float D(const glm::vec3& wh) const;     // wh in the shading frame
+    float D(const glm::vec3& wh) const;  // wh in the shading frame
     float lambda(const glm::vec3& w) const;
     float G(const glm::vec3& wo, const glm::vec3& wi) const {
         return 1 / (1 + lambda(wo) + lambda(wi));

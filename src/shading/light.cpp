@@ -19,8 +19,8 @@ namespace {
 PluginInfo lightInfo(std::string name, std::string summary, std::vector<ParamSpec> params) {
     params.push_back({"spectrum", "scale", "1",
                       "multiplies the emission (a number, pbrt-v4; or a colour, pbrt-v2/v3)"});
-    PluginInfo info{PluginCategory::Integrator, std::move(name), std::move(summary),
-                    std::move(params), {}, {}};
+    PluginInfo info{
+        PluginCategory::Integrator, std::move(name), std::move(summary), std::move(params), {}, {}};
     info.noun = "light";
     return info;
 }
@@ -40,8 +40,7 @@ const PluginInfo& spotInfo() {
          {"point3", "from", "0 0 0", "position"},
          {"point3", "to", "0 0 1", "the cone points from 'from' to 'to'"},
          {"float", "coneangle", "30", "half-angle of the cone, degrees"},
-         {"float", "conedeltaangle", "5",
-          "width of the falloff inside the cone's edge, degrees"},
+         {"float", "conedeltaangle", "5", "width of the falloff inside the cone's edge, degrees"},
          {"float", "power", "", "pbrt-v4 normalization by power; not simulated (warning)"}});
     return kInfo;
 }
@@ -55,17 +54,17 @@ const PluginInfo& distantInfo() {
     return kInfo;
 }
 const PluginInfo& infiniteInfo() {
-    static const PluginInfo kInfo = lightInfo(
-        "infinite",
-        "Light from every direction at infinity: constant L, or L times an OpenEXR "
-        "latitude-longitude map (importance-sampled).",
-        {{"spectrum", "L", "1 1 1", "radiance (multiplies the map)"},
-         {"string", "mapname", "", "latitude-longitude OpenEXR map (pbrt-v2/v3)"},
-         {"string", "filename", "", "the map (pbrt-v4 name; read as latitude-longitude)"},
-         {"integer", "nsamples", "1", "samples per direct-lighting estimate"},
-         {"integer", "samples", "", "pbrt-v3's name for nsamples"},
-         {"float", "illuminance", "", "pbrt-v4 normalization; not simulated (warning)"},
-         {"point3", "portal", "", "pbrt-v4 portal; not simulated (warning)"}});
+    static const PluginInfo kInfo =
+        lightInfo("infinite",
+                  "Light from every direction at infinity: constant L, or L times an OpenEXR "
+                  "latitude-longitude map (importance-sampled).",
+                  {{"spectrum", "L", "1 1 1", "radiance (multiplies the map)"},
+                   {"string", "mapname", "", "latitude-longitude OpenEXR map (pbrt-v2/v3)"},
+                   {"string", "filename", "", "the map (pbrt-v4 name; read as latitude-longitude)"},
+                   {"integer", "nsamples", "1", "samples per direct-lighting estimate"},
+                   {"integer", "samples", "", "pbrt-v3's name for nsamples"},
+                   {"float", "illuminance", "", "pbrt-v4 normalization; not simulated (warning)"},
+                   {"point3", "portal", "", "pbrt-v4 portal; not simulated (warning)"}});
     return kInfo;
 }
 const PluginInfo& areaInfo() {
@@ -135,7 +134,10 @@ class SpotLight final : public Light {
   public:
     SpotLight(const glm::vec3& position, const glm::vec3& axis, const RGB& intensity,
               float cosTotal, float cosFalloffStart)
-        : position_(position), axis_(axis), intensity_(intensity), cosTotal_(cosTotal),
+        : position_(position),
+          axis_(axis),
+          intensity_(intensity),
+          cosTotal_(cosTotal),
           cosFalloffStart_(cosFalloffStart) {}
     bool isDelta() const override { return true; }
     bool sample(const glm::vec3& p, const glm::vec2&, LightSample* out) const override {
@@ -185,7 +187,8 @@ class DistantLight final : public Light {
 class InfiniteLight final : public Light {
   public:
     InfiniteLight(const RGB& scale, const Mat4& lightToWorld, RGBImage map)
-        : scale_(scale), lightToWorld_(glm::dmat3(lightToWorld)),
+        : scale_(scale),
+          lightToWorld_(glm::dmat3(lightToWorld)),
           worldToLight_(glm::inverse(glm::dmat3(lightToWorld))) {
         width_ = map.width;
         height_ = map.height;
@@ -201,8 +204,8 @@ class InfiniteLight final : public Light {
         std::vector<float> weights(texels_.size());
         double sum = 0;
         for (int y = 0; y < height_; ++y) {
-            const float sinTheta = std::sin(kPi * (static_cast<float>(y) + 0.5f) /
-                                            static_cast<float>(height_));
+            const float sinTheta =
+                std::sin(kPi * (static_cast<float>(y) + 0.5f) / static_cast<float>(height_));
             for (int x = 0; x < width_; ++x) {
                 const size_t i = static_cast<size_t>(y) * width_ + x;
                 weights[i] = luminance(texels_[i]) * sinTheta;
@@ -372,8 +375,7 @@ bool AreaLight::bindQuadric(const Quadric& q, bool flip) {
     phiMax_ = static_cast<float>(q.phiMax);
     diskFrame_.s = glm::normalize(glm::vec3(transformVector(q.objectToWorld, glm::dvec3(1, 0, 0))));
     diskFrame_.t = glm::normalize(glm::vec3(transformVector(q.objectToWorld, glm::dvec3(0, 1, 0))));
-    diskFrame_.n = glm::normalize(
-        glm::vec3(transformNormal(q.worldToObject, glm::dvec3(0, 0, 1))));
+    diskFrame_.n = glm::normalize(glm::vec3(transformNormal(q.worldToObject, glm::dvec3(0, 0, 1))));
     if (flip) diskFrame_.n = -diskFrame_.n;
     area_ = 0.5f * phiMax_ * (radius_ * radius_ - innerRadius_ * innerRadius_);
     return area_ > 0;
@@ -396,7 +398,8 @@ bool AreaLight::sample(const glm::vec3& p, const glm::vec2& u, LightSample* out)
             // from a small sphere, r^2 - (d^2 - b^2) cancels badly in float.
             const glm::dvec3 toC(toCentre), wd(w);
             const double b = glm::dot(toC, wd);
-            const double disc = std::max(0.0, static_cast<double>(r2) - (glm::dot(toC, toC) - b * b));
+            const double disc =
+                std::max(0.0, static_cast<double>(r2) - (glm::dot(toC, toC) - b * b));
             const double t = b - std::sqrt(disc);
             q = glm::vec3(glm::dvec3(p) + t * wd);
             n = glm::normalize(q - centre_);
@@ -423,8 +426,8 @@ bool AreaLight::sample(const glm::vec3& p, const glm::vec2& u, LightSample* out)
         const int t = triangleAreas_.sampleDiscrete(u.x, &probability);
         // Reuse the rest of u.x within the chosen triangle.
         const float cdfLow = triangleAreas_.cdf(t);
-        const float ux = probability > 0 ? std::clamp((u.x - cdfLow) / probability, 0.0f, 0.99999994f)
-                                         : 0.5f;
+        const float ux =
+            probability > 0 ? std::clamp((u.x - cdfLow) / probability, 0.0f, 0.99999994f) : 0.5f;
         const glm::vec2 b = uniformTriangle({ux, u.y});
         const glm::vec3* p3 = &positions_[3 * static_cast<size_t>(t)];
         q = b.x * p3[0] + b.y * p3[1] + (1 - b.x - b.y) * p3[2];
@@ -483,8 +486,7 @@ AreaLightParams areaLightParams(const LightDesc& desc, Diagnostics& diag) {
     if (!info) {
         desc.params.markAllUsed();
         diag.warningOnce("arealight:" + desc.type, desc.location,
-                         "area light '" + desc.type +
-                             "' is not simulated; its shapes do not emit");
+                         "area light '" + desc.type + "' is not simulated; its shapes do not emit");
         out.radiance = RGB(0.0f);
         return out;
     }
@@ -500,8 +502,7 @@ AreaLightParams areaLightParams(const LightDesc& desc, Diagnostics& diag) {
     return out;
 }
 
-std::vector<std::unique_ptr<Light>> createLights(const SceneDescription& scene,
-                                                 Diagnostics& diag) {
+std::vector<std::unique_ptr<Light>> createLights(const SceneDescription& scene, Diagnostics& diag) {
     std::vector<std::unique_ptr<Light>> lights;
     for (const LightDesc& desc : scene.lights) {
         const PluginInfo* info = tableFor(desc.type);
@@ -516,8 +517,8 @@ std::vector<std::unique_ptr<Light>> createLights(const SceneDescription& scene,
         const RGB scale = spectrumOr(p, "scale", RGB(1.0f), desc.baseDirectory);
         const Mat4& toWorld = desc.lightToWorld;
         if (!isFinite(toWorld))
-            throwSceneError(desc.location, "the transform of light '" + desc.type +
-                                               "' is not finite");
+            throwSceneError(desc.location,
+                            "the transform of light '" + desc.type + "' is not finite");
         std::unique_ptr<Light> light;
         if (desc.type == "point" || desc.type == "spot") {
             warnUnsimulated(p, diag, desc.type, {"power"});

@@ -25,8 +25,8 @@ PluginInfo materialInfo(std::string name, std::string summary, std::vector<Param
     params.push_back(
         {"float texture", "displacement", "", "pbrt-v4 bump map; not simulated (warning)"});
     params.push_back({"string", "normalmap", "", "pbrt-v4 normal map; not simulated (warning)"});
-    PluginInfo info{PluginCategory::Integrator, std::move(name), std::move(summary),
-                    std::move(params), {}, {}};
+    PluginInfo info{
+        PluginCategory::Integrator, std::move(name), std::move(summary), std::move(params), {}, {}};
     info.noun = "material";
     return info;
 }
@@ -39,9 +39,9 @@ const PluginInfo& matteInfo() {
     return kInfo;
 }
 const PluginInfo& diffuseInfo() {
-    static const PluginInfo kInfo = materialInfo(
-        "diffuse", "pbrt-v4's Lambertian material (matte under its v4 name).",
-        {{"spectrum texture", "reflectance", "0.5", "diffuse reflectance"}});
+    static const PluginInfo kInfo =
+        materialInfo("diffuse", "pbrt-v4's Lambertian material (matte under its v4 name).",
+                     {{"spectrum texture", "reflectance", "0.5", "diffuse reflectance"}});
     return kInfo;
 }
 const PluginInfo& plasticInfo() {
@@ -66,8 +66,9 @@ const PluginInfo& coatedDiffuseInfo() {
          {"float texture", "roughness", "0", "coating roughness"},
          {"float texture", "uroughness", "", "coating roughness in u (the mean is used)"},
          {"float texture", "vroughness", "", "coating roughness in v (the mean is used)"},
-         {"bool", "remaproughness", "true", "alpha = sqrt(roughness) (pbrt-v4); false: alpha = "
-                                            "roughness"},
+         {"bool", "remaproughness", "true",
+          "alpha = sqrt(roughness) (pbrt-v4); false: alpha = "
+          "roughness"},
          {"float texture", "thickness", "", "layer thickness; not simulated"},
          {"spectrum texture", "albedo", "", "layer albedo; not simulated"},
          {"float texture", "g", "", "layer anisotropy; not simulated"},
@@ -77,9 +78,9 @@ const PluginInfo& coatedDiffuseInfo() {
     return kInfo;
 }
 const PluginInfo& mirrorInfo() {
-    static const PluginInfo kInfo = materialInfo(
-        "mirror", "Perfect specular reflection.",
-        {{"spectrum texture", "Kr", "0.9", "reflectance"}});
+    static const PluginInfo kInfo =
+        materialInfo("mirror", "Perfect specular reflection.",
+                     {{"spectrum texture", "Kr", "0.9", "reflectance"}});
     return kInfo;
 }
 const PluginInfo& glassInfo() {
@@ -142,7 +143,9 @@ const PluginInfo* tableFor(const std::string& type) {
 using RGBTex = std::shared_ptr<const RGBTexture>;
 using FloatTex = std::shared_ptr<const FloatTexture>;
 
-RGB clamp01(const RGB& c) { return glm::clamp(c, RGB(0.0f), RGB(1.0f)); }
+RGB clamp01(const RGB& c) {
+    return glm::clamp(c, RGB(0.0f), RGB(1.0f));
+}
 
 class MatteMaterial final : public Material {
   public:
@@ -177,8 +180,11 @@ class PlasticMaterial final : public Material {
     // from inside the coating out: eta 1/1.5, total reflection past 41.8 degrees at the
     // microfacet, which is what its highlights look like; coateddiffuse uses 1.5.
     PlasticMaterial(RGBTex kd, RGBTex ks, FloatTex roughness, float (*alphaOf)(float), float eta)
-        : kd_(std::move(kd)), ks_(std::move(ks)), roughness_(std::move(roughness)),
-          alphaOf_(alphaOf), eta_(eta) {}
+        : kd_(std::move(kd)),
+          ks_(std::move(ks)),
+          roughness_(std::move(roughness)),
+          alphaOf_(alphaOf),
+          eta_(eta) {}
     std::optional<RGB> diffuseReflectance(const TextureContext& at) const override {
         return clamp01(kd_->evaluate(at));
     }
@@ -243,8 +249,11 @@ class MetalMaterial final : public Material {
   public:
     MetalMaterial(RGBTex eta, RGBTex k, RGBTex reflectance, FloatTex roughness,
                   float (*alphaOf)(float))
-        : eta_(std::move(eta)), k_(std::move(k)), reflectance_(std::move(reflectance)),
-          roughness_(std::move(roughness)), alphaOf_(alphaOf) {}
+        : eta_(std::move(eta)),
+          k_(std::move(k)),
+          reflectance_(std::move(reflectance)),
+          roughness_(std::move(roughness)),
+          alphaOf_(alphaOf) {}
     BSDF bsdf(const TextureContext& at, const glm::vec3& ns, const glm::vec3& ng) const override {
         BSDF b(ns, ng);
         Lobe lobe;
@@ -284,10 +293,18 @@ class PassThroughMaterial final : public Material {
     bool passThrough() const override { return true; }
 };
 
-float alphaV2(float r) { return roughnessToAlphaV2(r); }
-float alphaV3(float r) { return roughnessToAlphaV3(r); }
-float alphaV4(float r) { return std::sqrt(std::max(r, 0.0f)); }
-float alphaRaw(float r) { return r; }
+float alphaV2(float r) {
+    return roughnessToAlphaV2(r);
+}
+float alphaV3(float r) {
+    return roughnessToAlphaV3(r);
+}
+float alphaV4(float r) {
+    return std::sqrt(std::max(r, 0.0f));
+}
+float alphaRaw(float r) {
+    return r;
+}
 
 // The mean of uroughness and vroughness where given (anisotropy is not simulated), else
 // roughness.
@@ -376,9 +393,8 @@ std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const Texture
         raw.markAllUsed();
         diag.warningOnce("material-fallback:" + type, desc.location,
                          "material '" + type + "' is not simulated; it is rendered as matte" +
-                             (raw.has("Kd") || raw.has("reflectance")
-                                  ? " with its diffuse colour"
-                                  : " (Kd 0.5)") +
+                             (raw.has("Kd") || raw.has("reflectance") ? " with its diffuse colour"
+                                                                      : " (Kd 0.5)") +
                              " (and so is every other '" + type + "' material)");
         return std::make_unique<MatteMaterial>(kd, nullptr);
     }
@@ -412,10 +428,9 @@ std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const Texture
     if (type == "matte") return std::make_unique<MatteMaterial>(rgb("Kd"), flt("sigma"));
     if (type == "diffuse") return std::make_unique<MatteMaterial>(rgb("reflectance"), nullptr);
     if (type == "plastic")
-        return std::make_unique<PlasticMaterial>(rgb("Kd"), rgb("Ks"), flt("roughness"),
-                                                 p.getBool("remaproughness") ? alphaV2orV3
-                                                                             : alphaRaw,
-                                                 1 / 1.5f);
+        return std::make_unique<PlasticMaterial>(
+            rgb("Kd"), rgb("Ks"), flt("roughness"),
+            p.getBool("remaproughness") ? alphaV2orV3 : alphaRaw, 1 / 1.5f);
     if (type == "coateddiffuse") {
         diag.warningOnce("material-approx:coateddiffuse", desc.location,
                          "material 'coateddiffuse' is approximated by 'plastic' (Kd = "
@@ -431,9 +446,9 @@ std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const Texture
         for (const char* rough : {"roughness", "uroughness", "vroughness"})
             if (info->findParam(rough) && p.has(rough)) {
                 raw.markUsed(rough);
-                diag.warningOnce("rough-dielectric", p.locationOf(rough),
-                                 "rough dielectrics are not simulated; '" + type +
-                                     "' is smooth glass");
+                diag.warningOnce(
+                    "rough-dielectric", p.locationOf(rough),
+                    "rough dielectrics are not simulated; '" + type + "' is smooth glass");
             }
         if (info->findParam("remaproughness")) raw.markUsed("remaproughness");
         FloatTex eta;
@@ -463,9 +478,9 @@ std::unique_ptr<Material> createMaterial(const MaterialDesc& desc, const Texture
     }
     const bool remap = p.getBool("remaproughness");
     float (*alphaOf)(float) = remap ? (type == "metal" ? alphaV2orV3 : alphaV4) : alphaRaw;
-    return std::make_unique<MetalMaterial>(rgb("eta"), rgb("k"), reflectance,
-                                           roughnessOf(p, textures, raw, floatDefaultOf(*info, "roughness")),
-                                           alphaOf);
+    return std::make_unique<MetalMaterial>(
+        rgb("eta"), rgb("k"), reflectance,
+        roughnessOf(p, textures, raw, floatDefaultOf(*info, "roughness")), alphaOf);
 }
 
 }  // namespace pbrt

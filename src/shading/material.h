@@ -26,8 +26,7 @@ class Material {
   public:
     virtual ~Material() = default;
     // The BSDF at a point with shading normal ns and geometric normal ng.
-    virtual BSDF bsdf(const TextureContext& at, const glm::vec3& ns,
-                      const glm::vec3& ng) const = 0;
+    virtual BSDF bsdf(const TextureContext& at, const glm::vec3& ns, const glm::vec3& ng) const = 0;
     // "interface"/"none": not a surface (rays continue through it).
     virtual bool passThrough() const { return false; }
     // The diffuse reflectance, for diffuse precomputed radiance transfer: matte's Kd, plastic's

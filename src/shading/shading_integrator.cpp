@@ -14,7 +14,8 @@ Requirement shadingRayQueries() {
 ShadingIntegrator::ShadingIntegrator(const CreateContext& context, bool withMaterialsAndLights)
     : shading_(std::make_unique<ShadingScene>(context.scene, context.diagnostics,
                                               withMaterialsAndLights)),
-      diagnostics_(context.diagnostics), withMaterialsAndLights_(withMaterialsAndLights) {}
+      diagnostics_(context.diagnostics),
+      withMaterialsAndLights_(withMaterialsAndLights) {}
 
 void ShadingIntegrator::preprocess(const Scene& scene, const FrameContext&) {
     std::call_once(bound_, [&] {
@@ -111,16 +112,26 @@ RGB directFromAllLights(const ShadingScene& shading, const Scene& scene, const S
 }
 
 RGB directFromOneLight(const ShadingScene& shading, const Scene& scene, const SurfacePoint& at,
-                       const BSDF& bsdf, const glm::vec3& wo, SampleStream& stream,
-                       int64_t* rays) {
+                       const BSDF& bsdf, const glm::vec3& wo, SampleStream& stream, int64_t* rays) {
     const auto& lights = shading.lights();
     if (lights.empty()) return RGB(0.0f);
     const int count = static_cast<int>(lights.size());
-    const int pick = std::min(static_cast<int>(stream.get1D() * static_cast<float>(count)),
-                              count - 1);
+    const int pick =
+        std::min(static_cast<int>(stream.get1D() * static_cast<float>(count)), count - 1);
     return estimateDirect(shading, scene, at, bsdf, wo, *lights[static_cast<size_t>(pick)], stream,
                           rays) *
            static_cast<float>(count);
+}
+
+bool followSpecular(const ShadingScene& shading, const SurfacePoint& hit, const BSDF& bsdf,
+                    const glm::vec3& wo, SampleStream& stream, RGB* beta, Ray* ray) {
+    BSDFSample bs;
+    const float uLobe = stream.get1D();
+    if (!bsdf.sample(wo, uLobe, stream.get2D(), false, &bs) || !bs.specular) return false;
+    *beta *= bs.f * std::abs(glm::dot(bs.wi, hit.ns)) / bs.pdf;
+    if (isBlack(*beta)) return false;
+    *ray = shading.spawn(hit, bs.wi);
+    return true;
 }
 
 }  // namespace pbrt

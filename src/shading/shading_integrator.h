@@ -42,12 +42,16 @@ RGB estimateDirect(const ShadingScene& shading, const Scene& scene, const Surfac
                    int64_t* rays);
 // The sum over all lights, each with its sampleCount() samples (pbrt's "all" strategy).
 RGB directFromAllLights(const ShadingScene& shading, const Scene& scene, const SurfacePoint& at,
-                        const BSDF& bsdf, const glm::vec3& wo, SampleStream& stream,
-                        int64_t* rays);
+                        const BSDF& bsdf, const glm::vec3& wo, SampleStream& stream, int64_t* rays);
 // One light chosen uniformly, its estimate divided by the chance of choosing it ("one").
 RGB directFromOneLight(const ShadingScene& shading, const Scene& scene, const SurfacePoint& at,
-                       const BSDF& bsdf, const glm::vec3& wo, SampleStream& stream,
-                       int64_t* rays);
+                       const BSDF& bsdf, const glm::vec3& wo, SampleStream& stream, int64_t* rays);
+
+// The next ray of a specular chain (directlighting, whitted): samples the BSDF and, if it
+// chose a specular lobe (glass picks reflection or refraction by Fresnel), multiplies beta by
+// its weight and sets *ray to continue from the hit. False where the chain ends.
+bool followSpecular(const ShadingScene& shading, const SurfacePoint& hit, const BSDF& bsdf,
+                    const glm::vec3& wo, SampleStream& stream, RGB* beta, Ray* ray);
 
 // The parameter every shading integrator has: the accelerator must answer ray queries.
 Requirement shadingRayQueries();

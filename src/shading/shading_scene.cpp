@@ -99,9 +99,8 @@ void ShadingScene::bind(const Geometry& geometry, Diagnostics& diag) {
         }
         if (!bound) bound = light->bindMesh(mesh, meshFlip_[i]);
         if (!bound) {
-            diag.warning(mesh.origin.location,
-                         "area light on this '" + mesh.origin.type +
-                             "' shape has no area; it emits nothing");
+            diag.warning(mesh.origin.location, "area light on this '" + mesh.origin.type +
+                                                   "' shape has no area; it emits nothing");
             continue;
         }
         meshLight_[i] = light.get();
@@ -167,8 +166,7 @@ RGB ShadingScene::escaped(const glm::vec3& w) const {
     return sum;
 }
 
-bool ShadingScene::intersect(const Scene& scene, Ray ray, SurfacePoint* out,
-                             int64_t* rays) const {
+bool ShadingScene::intersect(const Scene& scene, Ray ray, SurfacePoint* out, int64_t* rays) const {
     const Geometry& g = *geometry_;
     for (int passes = 0; passes < 64; ++passes) {
         Hit hit;
@@ -199,15 +197,14 @@ bool ShadingScene::intersect(const Scene& scene, Ray ray, SurfacePoint* out,
                 nLocal = local;
                 const double thetaMin = std::acos(std::clamp(q.zMin / q.radius, -1.0, 1.0));
                 const double thetaMax = std::acos(std::clamp(q.zMax / q.radius, -1.0, 1.0));
-                const double theta =
-                    std::acos(std::clamp(local.z / glm::length(local), -1.0, 1.0));
+                const double theta = std::acos(std::clamp(local.z / glm::length(local), -1.0, 1.0));
                 sp.uv = glm::vec2(static_cast<float>(phi / q.phiMax),
                                   static_cast<float>((theta - thetaMin) / (thetaMax - thetaMin)));
             } else {
                 const double r = std::sqrt(local.x * local.x + local.y * local.y);
-                sp.uv = glm::vec2(static_cast<float>(phi / q.phiMax),
-                                  static_cast<float>((q.radius - r) /
-                                                     std::max(q.radius - q.innerRadius, 1e-30)));
+                sp.uv = glm::vec2(
+                    static_cast<float>(phi / q.phiMax),
+                    static_cast<float>((q.radius - r) / std::max(q.radius - q.innerRadius, 1e-30)));
             }
             glm::vec3 n(glm::normalize(transformNormal(q.worldToObject, nLocal)));
             if (quadricFlip_[static_cast<size_t>(hit.quadric)]) n = -n;
@@ -222,8 +219,7 @@ bool ShadingScene::intersect(const Scene& scene, Ray ray, SurfacePoint* out,
             const size_t t = static_cast<size_t>(hit.triangle);
             const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1],
                            i2 = mesh.indices[3 * t + 2];
-            const glm::dvec3 p0(mesh.positions[i0]), p1(mesh.positions[i1]),
-                p2(mesh.positions[i2]);
+            const glm::dvec3 p0(mesh.positions[i0]), p1(mesh.positions[i1]), p2(mesh.positions[i2]);
             // Barycentrics of the hit (Moller-Trumbore in double, without bounds tests).
             const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
             const glm::dvec3 pv = glm::cross(d, e2);

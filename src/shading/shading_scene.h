@@ -73,9 +73,9 @@ class ShadingScene {
         bool reverseOrientation = false;
         bool swapsHandedness = false;
     };
-    std::vector<ShapeBinding> shapes_;                     // per SceneDescription::shapes
+    std::vector<ShapeBinding> shapes_;                          // per SceneDescription::shapes
     std::map<std::string, std::vector<ShapeBinding>> objects_;  // per object, per shape
-    std::vector<std::string> instanceObjects_;             // per instance: its object's name
+    std::vector<std::string> instanceObjects_;                  // per instance: its object's name
     std::vector<Mat4> instanceToWorld_;
     std::vector<AreaLightParams> areaLightParams_;
 

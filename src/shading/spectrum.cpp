@@ -18,8 +18,8 @@ double bandAverage(const std::vector<double>& lambda, const std::vector<double>&
     auto at = [&](double l) {
         if (l <= lambda.front()) return value.front();
         if (l >= lambda.back()) return value.back();
-        size_t i = static_cast<size_t>(std::upper_bound(lambda.begin(), lambda.end(), l) -
-                                       lambda.begin());
+        size_t i =
+            static_cast<size_t>(std::upper_bound(lambda.begin(), lambda.end(), l) - lambda.begin());
         double t = (l - lambda[i - 1]) / (lambda[i] - lambda[i - 1]);
         return value[i - 1] * (1 - t) + value[i] * t;
     };
@@ -130,15 +130,15 @@ RGB spectrumParameter(const Param& param, const std::string& baseDirectory) {
     switch (param.type) {
         case ParamType::RGB:
             if (v.size() != 3)
-                throwSceneError(param.location,
-                                "'" + param.declaration() + "' needs 3 values, got " +
-                                    std::to_string(v.size()));
+                throwSceneError(param.location, "'" + param.declaration() +
+                                                    "' needs 3 values, got " +
+                                                    std::to_string(v.size()));
             return finite(RGB(v[0], v[1], v[2]));
         case ParamType::XYZ: {
             if (v.size() != 3)
-                throwSceneError(param.location,
-                                "'" + param.declaration() + "' needs 3 values, got " +
-                                    std::to_string(v.size()));
+                throwSceneError(param.location, "'" + param.declaration() +
+                                                    "' needs 3 values, got " +
+                                                    std::to_string(v.size()));
             const double x = v[0], y = v[1], z = v[2];
             return finite(RGB(3.2404542 * x - 1.5371385 * y - 0.4985314 * z,
                               -0.9692660 * x + 1.8760108 * y + 0.0415560 * z,
@@ -159,25 +159,25 @@ RGB spectrumParameter(const Param& param, const std::string& baseDirectory) {
                 return readSpectrumFile(param, param.strings[0], baseDirectory);
             }
             if (v.size() < 2 || v.size() % 2 != 0)
-                throwSceneError(param.location, "'" + param.declaration() +
-                                                    "' needs wavelength-value pairs");
+                throwSceneError(param.location,
+                                "'" + param.declaration() + "' needs wavelength-value pairs");
             std::vector<double> lambda, value;
             for (size_t i = 0; i + 1 < v.size(); i += 2) {
                 lambda.push_back(v[i]);
                 value.push_back(v[i + 1]);
             }
             if (!std::is_sorted(lambda.begin(), lambda.end()))
-                throwSceneError(param.location, "'" + param.declaration() +
-                                                    "': wavelengths must increase");
+                throwSceneError(param.location,
+                                "'" + param.declaration() + "': wavelengths must increase");
             return finite(sampledSpectrumToRGB(lambda, value));
         }
         case ParamType::Float:
         case ParamType::Integer:
             // A grey value (pbrt-v4 writes scales as floats).
             if (v.size() != 1)
-                throwSceneError(param.location,
-                                "'" + param.declaration() + "' needs 1 value, got " +
-                                    std::to_string(v.size()));
+                throwSceneError(
+                    param.location,
+                    "'" + param.declaration() + "' needs 1 value, got " + std::to_string(v.size()));
             return finite(RGB(static_cast<float>(v[0])));
         default:
             throwSceneError(param.location,

@@ -19,9 +19,15 @@ namespace pbrt {
 
 using RGB = glm::vec3;
 
-inline float luminance(const RGB& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
-inline float maxComponent(const RGB& c) { return std::max(c.r, std::max(c.g, c.b)); }
-inline bool isBlack(const RGB& c) { return c.r == 0 && c.g == 0 && c.b == 0; }
+inline float luminance(const RGB& c) {
+    return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
+inline float maxComponent(const RGB& c) {
+    return std::max(c.r, std::max(c.g, c.b));
+}
+inline bool isBlack(const RGB& c) {
+    return c.r == 0 && c.g == 0 && c.b == 0;
+}
 
 // Average over [lambda0, lambda1] nm of a piecewise-linear spectrum given as sorted samples.
 double bandAverage(const std::vector<double>& lambda, const std::vector<double>& value,

@@ -13,8 +13,8 @@ namespace pbrt {
 namespace {
 
 PluginInfo textureInfo(std::string name, std::string summary, std::vector<ParamSpec> params) {
-    PluginInfo info{PluginCategory::Integrator, std::move(name), std::move(summary),
-                    std::move(params), {}, {}};
+    PluginInfo info{
+        PluginCategory::Integrator, std::move(name), std::move(summary), std::move(params), {}, {}};
     info.noun = "texture";
     return info;
 }
@@ -33,19 +33,19 @@ std::vector<ParamSpec> withMapping(std::vector<ParamSpec> own) {
 }
 
 const PluginInfo& constantInfo() {
-    static const PluginInfo kInfo = textureInfo(
-        "constant", "One value everywhere.",
-        {{"spectrum texture", "value", "1", "the value (float textures: one number)"}});
+    static const PluginInfo kInfo =
+        textureInfo("constant", "One value everywhere.",
+                    {{"spectrum texture", "value", "1", "the value (float textures: one number)"}});
     return kInfo;
 }
 
 const PluginInfo& scaleInfo() {
-    static const PluginInfo kInfo = textureInfo(
-        "scale", "The product of two textures or values.",
-        {{"spectrum texture", "tex1", "1", "first factor (pbrt-v2/v3)"},
-         {"spectrum texture", "tex2", "1", "second factor (pbrt-v2/v3)"},
-         {"spectrum texture", "tex", "", "pbrt-v4: the texture scaled"},
-         {"float texture", "scale", "", "pbrt-v4: the scale"}});
+    static const PluginInfo kInfo =
+        textureInfo("scale", "The product of two textures or values.",
+                    {{"spectrum texture", "tex1", "1", "first factor (pbrt-v2/v3)"},
+                     {"spectrum texture", "tex2", "1", "second factor (pbrt-v2/v3)"},
+                     {"spectrum texture", "tex", "", "pbrt-v4: the texture scaled"},
+                     {"float texture", "scale", "", "pbrt-v4: the scale"}});
     return kInfo;
 }
 
@@ -138,8 +138,7 @@ class CheckerboardTexture final : public Texture<T> {
 template <typename T>
 class ImageTexture final : public Texture<T> {
   public:
-    ImageTexture(UVMapping mapping, std::shared_ptr<const ImageMap> image, float scale,
-                 bool invert)
+    ImageTexture(UVMapping mapping, std::shared_ptr<const ImageMap> image, float scale, bool invert)
         : mapping_(mapping), image_(std::move(image)), scale_(scale), invert_(invert) {}
     T evaluate(const TextureContext& c) const override {
         RGB v = image_->lookup(mapping_.map(c.uv)) * scale_;
@@ -208,17 +207,15 @@ TextureLibrary::TextureLibrary(const SceneDescription& scene, Diagnostics& diag)
     std::map<std::string, std::shared_ptr<const ImageMap>> images;  // shared by path
     for (const TextureDesc& t : scene.textures) {
         const bool isFloat = t.valueType == "float";
-        if (!isFloat && t.valueType != "spectrum" && t.valueType != "color" &&
-            t.valueType != "rgb")
+        if (!isFloat && t.valueType != "spectrum" && t.valueType != "color" && t.valueType != "rgb")
             throwSceneError(t.location, "texture '" + t.name + "': type '" + t.valueType +
                                             "' must be 'float' or 'spectrum' (or 'color')");
         const PluginInfo* info = tableFor(t.className);
         if (!info) {
             diag.warningOnce("texture-class:" + t.className, t.location,
-                             "texture class '" + t.className +
-                                 "' is not simulated; texture '" + t.name +
-                                 "' is the constant 1 (and so is every other '" + t.className +
-                                 "' texture)");
+                             "texture class '" + t.className + "' is not simulated; texture '" +
+                                 t.name + "' is the constant 1 (and so is every other '" +
+                                 t.className + "' texture)");
             t.params.markAllUsed();
             if (isFloat)
                 floats_[t.name] = std::make_shared<ConstantTexture<float>>(1.0f);
@@ -275,8 +272,9 @@ TextureLibrary::TextureLibrary(const SceneDescription& scene, Diagnostics& diag)
                 else if (wrapName == "clamp")
                     wrap = ImageMap::Wrap::Clamp;
                 else if (wrapName != "repeat")
-                    p.fail("wrap", "texture '" + t.name + "': 'string wrap' must be 'repeat', "
-                                                          "'black' or 'clamp', not '" +
+                    p.fail("wrap", "texture '" + t.name +
+                                       "': 'string wrap' must be 'repeat', "
+                                       "'black' or 'clamp', not '" +
                                        wrapName + "'");
                 std::string ext = path.extension().string();
                 std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -309,9 +307,9 @@ TextureLibrary::TextureLibrary(const SceneDescription& scene, Diagnostics& diag)
                                 c = RGB(0.0f);
                         image = map;
                     }
-                    out = std::make_shared<ImageTexture<T>>(
-                        mappingOf(p, t.name, diag), image, static_cast<float>(p.getFloat("scale")),
-                        p.getBool("invert"));
+                    out = std::make_shared<ImageTexture<T>>(mappingOf(p, t.name, diag), image,
+                                                            static_cast<float>(p.getFloat("scale")),
+                                                            p.getBool("invert"));
                 }
             }
             return out;
@@ -335,7 +333,8 @@ std::shared_ptr<const FloatTexture> TextureLibrary::floatParameter(const ParamSe
         if (it == floats_.end())
             throwSceneError(p->location,
                             "'" + p->declaration() + "': no float texture named '" + textureName +
-                                "'" + (rgbs_.count(textureName) ? " (it is a spectrum texture)" : ""));
+                                "'" +
+                                (rgbs_.count(textureName) ? " (it is a spectrum texture)" : ""));
         return it->second;
     }
     const float v = static_cast<float>(params.getFloat(name, fallback));

@@ -39,12 +39,13 @@ class AmbientOcclusionIntegrator final : public ShadingIntegrator {
 
     AmbientOcclusionIntegrator(const CreateContext& context, int samples, float maxDistance,
                                bool cosineSampling)
-        : ShadingIntegrator(context, /*withMaterialsAndLights=*/false), samples_(samples), maxDistance_(maxDistance),
+        : ShadingIntegrator(context, /*withMaterialsAndLights=*/false),
+          samples_(samples),
+          maxDistance_(maxDistance),
           cosineSampling_(cosineSampling) {}
 
   protected:
-    RGB Li(const Scene& scene, const Ray& ray, SampleStream& stream,
-           int64_t* rays) const override {
+    RGB Li(const Scene& scene, const Ray& ray, SampleStream& stream, int64_t* rays) const override {
         const ShadingScene& s = shading();
         SurfacePoint hit;
         if (!s.intersect(scene, ray, &hit, rays)) return RGB(0.0f);

@@ -40,42 +40,10 @@ class DiffusePrtIntegrator final : public ShadingIntegrator {
     void preprocess(const Scene& scene, const FrameContext& frame) override {
         ShadingIntegrator::preprocess(scene, frame);
         std::call_once(relit_, [&] {
-            std::optional<prt::Environment> env = prt::environmentOf(shading());
-            if (!env) {
-                diagnostics_.warning(SourceLocation{},
-                                     "diffuseprt relights by the scene's infinite light, and it "
-                                     "has none: the surfaces are black");
-                env = prt::Environment{};
-                env->scale = glm::dvec3(0.0);
-            }
-            if (shading().lights().size() > shading().infiniteLights().size())
-                diagnostics_.warningOnce("prt-lights", SourceLocation{},
-                                         "diffuseprt: only the infinite light is part of the "
-                                         "transfer; the scene's other lights are left out");
-            environment_ = *env;
-            environment_.lightToWorld = options_.rotation * env->lightToWorld;
-            relit_result_ = prt::relightVertices(scene, shading(), *env, options_);
-            Stats::instance().setValue("prt_vertices_flipped",
-                                       std::to_string(relit_result_.verticesFlipped));
-            if (relit_result_.verticesFlipped > 0)
-                diagnostics_.warning(
-                    SourceLocation{},
-                    "diffuseprt: " + std::to_string(relit_result_.verticesFlipped) + " of " +
-                        std::to_string(relit_result_.vertices) +
-                        " vertex normals saw under half of the sky, and less than their other "
-                        "side does, and were turned ('string orientation' \"file\" keeps them as "
-                        "the mesh gives them)");
-            if (relit_result_.materialsWithoutDiffuse)
-                diagnostics_.warningOnce("prt-material", SourceLocation{},
-                                         "diffuseprt: a material with no diffuse part is "
-                                         "relit as a diffuse reflectance of 0.5");
-            Stats& stats = Stats::instance();
-            stats.setValue("prt_vertices", std::to_string(relit_result_.vertices));
-            stats.setValue("prt_transfer_values_per_vertex",
-                           std::to_string(relit_result_.transferValuesPerVertex));
-            char seconds[32];
-            std::snprintf(seconds, sizeof seconds, "%.6f", relit_result_.transferSeconds);
-            stats.setValue("prt_transfer_seconds", seconds);
+            prt::RelitScene relit = prt::relightScene(scene, shading(), options_, "diffuseprt",
+                                                      SourceLocation{}, diagnostics_);
+            environment_ = relit.rotated;
+            relit_result_ = std::move(relit.relit);
         });
     }
 

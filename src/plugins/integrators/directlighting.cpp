@@ -15,7 +15,8 @@ class DirectLightingIntegrator final : public ShadingIntegrator {
             "directlighting",
             "Direct lighting with shadows (light and BSDF samples, multiple importance "
             "sampling), plus specular reflection and refraction up to maxdepth.",
-            {{"integer", "maxdepth", "5", "specular bounces follow while depth + 1 < maxdepth (pbrt)"},
+            {{"integer", "maxdepth", "5",
+              "specular bounces follow while depth + 1 < maxdepth (pbrt)"},
              {"string", "strategy", "all",
               "'all': every light, each with its nsamples samples; 'one': one light chosen at "
               "random per sample"}},
@@ -56,16 +57,11 @@ class DirectLightingIntegrator final : public ShadingIntegrator {
             L += beta * hit.emitted(wo);
             const BSDF bsdf = hit.material->bsdf({hit.uv, hit.p}, hit.ns, hit.ng);
             if (bsdf.hasNonSpecular())
-                L += beta * (allLights_ ? directFromAllLights(s, scene, hit, bsdf, wo, stream, rays)
-                                        : directFromOneLight(s, scene, hit, bsdf, wo, stream, rays));
+                L +=
+                    beta * (allLights_ ? directFromAllLights(s, scene, hit, bsdf, wo, stream, rays)
+                                       : directFromOneLight(s, scene, hit, bsdf, wo, stream, rays));
             if (!bsdf.hasSpecular() || depth + 1 >= maxDepth_) break;  // as pbrt
-            // Follow the specular lobe (glass chooses reflection or refraction by Fresnel).
-            BSDFSample bs;
-            const float uLobe = stream.get1D();
-            if (!bsdf.sample(wo, uLobe, stream.get2D(), false, &bs) || !bs.specular) break;
-            beta *= bs.f * std::abs(glm::dot(bs.wi, hit.ns)) / bs.pdf;
-            if (isBlack(beta)) break;
-            ray = s.spawn(hit, bs.wi);
+            if (!followSpecular(s, hit, bsdf, wo, stream, &beta, &ray)) break;
         }
         return L;
     }

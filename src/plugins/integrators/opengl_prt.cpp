@@ -89,42 +89,10 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
     void preprocess(const Scene& scene, const FrameContext& frame) override {
         ShadingIntegrator::preprocess(scene, frame);
         std::call_once(relit_, [&] {
-            std::optional<prt::Environment> env = prt::environmentOf(shading());
-            if (!env) {
-                diagnostics_.warning(location_,
-                                     "opengl_prt relights by the scene's infinite light, and it "
-                                     "has none: the surfaces are black");
-                env = prt::Environment{};
-                env->scale = glm::dvec3(0.0);
-            }
-            baseEnvironment_ = *env;
-            environment_ = *env;
-            environment_.lightToWorld = options_.rotation * env->lightToWorld;
-            if (shading().lights().size() > shading().infiniteLights().size())
-                diagnostics_.warningOnce("prt-lights", location_,
-                                         "opengl_prt: only the infinite light is part of the "
-                                         "transfer; the scene's other lights are left out");
-            relit_result_ = prt::relightVertices(scene, shading(), *env, options_);
-            if (relit_result_.materialsWithoutDiffuse)
-                diagnostics_.warningOnce("prt-material", location_,
-                                         "opengl_prt: a material with no diffuse part is relit "
-                                         "as a diffuse reflectance of 0.5");
-            const auto projectStart = std::chrono::steady_clock::now();
-            lighting_ = prt::lightingCoefficients(*env, options_);
-            setSeconds(
-                "prt_lighting_projection_seconds",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - projectStart)
-                    .count());
-            Stats::instance().setValue("prt_vertices_flipped",
-                                       std::to_string(relit_result_.verticesFlipped));
-            if (relit_result_.verticesFlipped > 0)
-                diagnostics_.warning(
-                    SourceLocation{},
-                    "opengl_prt: " + std::to_string(relit_result_.verticesFlipped) + " of " +
-                        std::to_string(relit_result_.vertices) +
-                        " vertex normals saw under half of the sky, and less than their other "
-                        "side does, and were turned ('string orientation' \"file\" keeps them as "
-                        "the mesh gives them)");
+            prt::RelitScene relit = prt::relightScene(scene, shading(), options_, "opengl_prt",
+                                                      location_, diagnostics_);
+            environment_ = relit.rotated;
+            relit_result_ = std::move(relit.relit);
             std::string report;
             context_ = GlContext::create(backend_, &report);
             if (!context_)
@@ -135,18 +103,14 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
             renderer_->upload(scene.geometry());
             Stats& stats = Stats::instance();
             stats.setValue("gl_renderer", jsonQuote(context_->summary()));
-            stats.setValue("prt_vertices", std::to_string(relit_result_.vertices));
-            stats.setValue("prt_transfer_values_per_vertex",
-                           std::to_string(relit_result_.transferValuesPerVertex));
-            setSeconds("prt_transfer_seconds", relit_result_.transferSeconds);
         });
-        // A relit frame: the lighting projected (rotation included), one dot product per
-        // vertex, one draw and one readback.
+        // A relit frame: one dot product per vertex against the lighting (projected once, in
+        // relightScene), one draw and one readback.
         using Clock = std::chrono::steady_clock;
         const Clock::time_point start = Clock::now();
         // (The environment and its rotation are fixed for the run: its coefficients are
         // projected once, when the transfer is computed; each frame sums them per vertex.)
-        prt::applyLighting(relit_result_, lighting_);
+        prt::applyLighting(relit_result_, relit_result_.lighting);
         const Clock::time_point lit = Clock::now();
         PerspectiveView view = view_;
         view.cameraToWorld = frame.cameraToWorld;
@@ -201,9 +165,8 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
     SourceLocation location_;
     Diagnostics& diagnostics_;
     std::once_flag relit_;
-    prt::Environment baseEnvironment_, environment_;  // as the scene has it; rotated
+    prt::Environment environment_;  // rotated: what escaping rays see
     prt::RelightResult relit_result_;
-    std::vector<glm::dvec3> lighting_;  // the environment's coefficients (rotated)
     std::unique_ptr<GlContext> context_;
     std::unique_ptr<GlMeshImageRenderer> renderer_;
     std::vector<glm::vec4> image_;

@@ -34,10 +34,8 @@ class PathIntegrator final : public ShadingIntegrator {
                                         std::to_string(maxDepth));
         const double threshold = params.getFloat("rrthreshold");
         if (!(threshold >= 0)) params.fail("rrthreshold", "'float rrthreshold' must be >= 0");
-        for (const char* ignored : {"lightsampler", "regularize"})
-            params.raw().markUsed(ignored);
-        return std::make_unique<PathIntegrator>(context, maxDepth,
-                                                static_cast<float>(threshold));
+        for (const char* ignored : {"lightsampler", "regularize"}) params.raw().markUsed(ignored);
+        return std::make_unique<PathIntegrator>(context, maxDepth, static_cast<float>(threshold));
     }
 
     PathIntegrator(const CreateContext& context, int maxDepth, float rrThreshold)

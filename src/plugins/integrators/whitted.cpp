@@ -14,7 +14,8 @@ class WhittedIntegrator final : public ShadingIntegrator {
             "whitted",
             "Whitted ray tracing: one shadow ray per light per hit, specular reflection and "
             "refraction up to maxdepth.",
-            {{"integer", "maxdepth", "5", "specular bounces follow while depth + 1 < maxdepth (pbrt)"}},
+            {{"integer", "maxdepth", "5",
+              "specular bounces follow while depth + 1 < maxdepth (pbrt)"}},
             {"shading"},
             {shadingRayQueries()}};
         return kInfo;
@@ -57,12 +58,7 @@ class WhittedIntegrator final : public ShadingIntegrator {
                 }
             }
             if (!bsdf.hasSpecular() || depth + 1 >= maxDepth_) break;  // as pbrt
-            BSDFSample bs;
-            const float uLobe = stream.get1D();
-            if (!bsdf.sample(wo, uLobe, stream.get2D(), false, &bs) || !bs.specular) break;
-            beta *= bs.f * std::abs(glm::dot(bs.wi, hit.ns)) / bs.pdf;
-            if (isBlack(beta)) break;
-            ray = s.spawn(hit, bs.wi);
+            if (!followSpecular(s, hit, bsdf, wo, stream, &beta, &ray)) break;
         }
         return L;
     }
