@@ -13,6 +13,8 @@ packages=(
   python3-glad libegl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
   # Meshlets for the GL plugins' per-face culling.
   libmeshoptimizer-dev
+  # The union of projected occluders in exact_visibility (src/beam): Clipper.
+  libpolyclipping-dev
   # The libFuzzer targets (fuzz/, scripts/fuzz.sh, ctest fuzz_short): clang and its sanitizer
   # and fuzzer runtimes (--no-install-recommends leaves the runtimes out of clang alone).
   clang libclang-rt-14-dev

@@ -91,6 +91,13 @@ target_compile_definitions(prt_tests PRIVATE
   PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}")
 gtest_discover_tests(prt_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
+# Exact (beam-traced) visibility (src/beam): polygon integrals, unions, closed forms.
+file(GLOB beam_test_sources CONFIGURE_DEPENDS beam/*_test.cpp)
+add_executable(beam_tests ${beam_test_sources})
+target_link_libraries(beam_tests PRIVATE pbrt_beam pbrt_core GTest::gtest GTest::gtest_main)
+target_compile_options(beam_tests PRIVATE ${PBRT_WARNING_FLAGS})
+gtest_discover_tests(beam_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
 add_test(NAME cli_cluster COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cluster.py)
 set_tests_properties(cli_cluster PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -8,6 +8,9 @@
 //   pbrt-vismap render SCENE SHAPE BASE OUT.png  a picture of the mesh coloured by them
 //   pbrt-vismap verify MANIFEST-OR-DIR...      a sharded sequence: missing or corrupt frames
 //
+// Every command reads binary (texel encoding binary-rle) and fractional (coverage-float) maps;
+// a coverage texel counts with its visible fraction wherever texels are shown or summed.
+//
 // Exit status: 0 success, 1 a bad file or a difference above tolerance, 2 usage error.
 #include <dirent.h>
 #include <sys/stat.h>
@@ -48,17 +51,23 @@ using pbrt::VismapFrameType;
 
 constexpr const char* kUsage = R"(usage: pbrt-vismap COMMAND ...
 
-  info FILE...                  header, sizes and per-face byte counts
+  info FILE...                  header, texel encoding (binary-rle or coverage-float), the exact
+                                fractions a coverage map records, sizes and per-face byte counts
   decode [--scale N] FILE OUTPREFIX
                                 OUTPREFIX.<face>.exr for each face (px nx py ny pz nz, or
                                 image) and OUTPREFIX.cross.exr/.png, the unfolded cube (the
-                                PNG enlarged N times)
+                                PNG enlarged N times); a coverage map's texels as grey levels
   stats [--json] FILE...        visible fraction (solid-angle weighted) and cosine-weighted
-                                visible fraction; --json prints one object per line per file
+                                visible fraction (coverage maps: weighted by each texel's
+                                coverage; also their fractional texels and recorded exact
+                                fractions); --json prints one object per line per file
   diff [--max-texels N] [--max-fraction-diff X] A B
                                 compares two vismaps, or every vismap of directory A with the
-                                file of the same name in directory B; exit 1 above tolerance
-                                (defaults: 0 texels, 0 difference: identical maps)
+                                file of the same name in directory B, texel value by texel
+                                value (a binary map is a coverage map of 0s and 1s; with a
+                                coverage map also the largest |difference| of a texel); exit 1
+                                above tolerance (defaults: 0 texels, 0 difference: identical
+                                maps)
   ply SCENE SHAPE BASE OUT.ply  writes the mesh of shape number SHAPE (0-based, file order) of
                                 SCENE with per-vertex visible fractions read from the sequence
                                 BASE (base.ext -> base.<vertex>.ext) as attributes and colours
@@ -102,15 +111,43 @@ std::string readBytes(const std::string& path) {
     return s.str();
 }
 
+bool isCoverage(const Vismap& m) {
+    return m.header.texelEncoding == pbrt::VismapTexelEncoding::CoverageFloat;
+}
+
+// An exact fraction of a coverage map's header: the number, or "not given" for NaN.
+std::string exactText(double v) {
+    if (std::isnan(v)) return "not given";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+// The same for JSON: the number, or null.
+std::string exactJson(double v) {
+    return std::isnan(v) ? "null" : exactText(v);
+}
+
+// Texels strictly between 0 and 1 (coverage maps; 0 for binary ones).
+int64_t fractionalTexels(const Vismap& m) {
+    int64_t n = 0;
+    for (const std::vector<float>& face : m.coverage)
+        for (float c : face) n += c > 0 && c < 1;
+    return n;
+}
+
 int info(const std::vector<std::string>& files) {
     for (const std::string& f : files) {
         pbrt::VismapFileInfo i = pbrt::inspectVismap(readBytes(f), f);
         const pbrt::VismapHeader& h = i.header;
         std::cout << f << ":\n  version " << h.version << ", frame "
                   << vismapFrameTypeName(h.frameType) << ", " << h.width << "x" << h.height << " x "
-                  << h.faceCount << " face(s), " << i.fileBytes << " bytes\n  frame index "
-                  << h.frameIndex << "\n  position " << vec(h.position) << "\n  view "
-                  << vec(h.view) << "\n  up " << vec(h.up) << "\n";
+                  << h.faceCount << " face(s), " << i.fileBytes << " bytes\n  texel encoding "
+                  << pbrt::vismapTexelEncodingName(h.texelEncoding) << "\n";
+        if (h.texelEncoding == pbrt::VismapTexelEncoding::CoverageFloat)
+            std::cout << "  exact visible fraction " << exactText(h.exactVisible)
+                      << ", cosine-weighted " << exactText(h.exactCosineWeighted) << "\n";
+        std::cout << "  frame index " << h.frameIndex << "\n  position " << vec(h.position)
+                  << "\n  view " << vec(h.view) << "\n  up " << vec(h.up) << "\n";
         for (size_t k = 0; k < i.faceBytes.size(); ++k)
             std::cout << "  face " << pbrt::vismapFaceName(h.frameType, static_cast<int>(k)) << ": "
                       << i.faceBytes[k] << " bytes at offset " << i.faceOffsets[k] << "\n";
@@ -127,7 +164,9 @@ pbrt::RGBImage faceImage(const Vismap& m, int face) {
     img.pixels.resize(static_cast<size_t>(img.width) * img.height);
     for (int j = 0; j < img.height; ++j)
         for (int i = 0; i < img.width; ++i) {
-            float v = m.at(face, i, j) ? 1.0f : 0.0f;
+            // 0 or 1, or a coverage map's visible fraction as a grey level.
+            float v = static_cast<float>(
+                pbrt::vismapTexelValue(m, face, static_cast<size_t>(j) * img.width + i));
             if (m.header.frameType == VismapFrameType::Local &&
                 !pbrt::aboveHorizon(*pbrt::cubeFaceFromIndex(face), i, j, img.width))
                 v = 0.25f;  // never computed
@@ -191,12 +230,26 @@ int stats(const std::vector<std::string>& files, bool json) {
             std::snprintf(buf, sizeof buf, "%.17g", v.cosineWeighted);
             std::cout << ", \"cosine_weighted_visible_fraction\": " << buf
                       << ", \"position\": " << vec(m.header.position)
-                      << ", \"view\": " << vec(m.header.view) << "}\n";
+                      << ", \"view\": " << vec(m.header.view) << ", \"texel_encoding\": \""
+                      << pbrt::vismapTexelEncodingName(m.header.texelEncoding) << "\"";
+            if (isCoverage(m))
+                std::cout << ", \"fractional_texels\": " << fractionalTexels(m)
+                          << ", \"exact_visible_fraction\": " << exactJson(m.header.exactVisible)
+                          << ", \"exact_cosine_weighted_visible_fraction\": "
+                          << exactJson(m.header.exactCosineWeighted);
+            std::cout << "}\n";
         } else {
             std::snprintf(buf, sizeof buf, "%.6f %.6f", v.visible, v.cosineWeighted);
             std::cout << f << ": " << vismapFrameTypeName(m.header.frameType) << " "
                       << m.header.width << "x" << m.header.height
-                      << ", visible fraction / cosine-weighted: " << buf << "\n";
+                      << ", visible fraction / cosine-weighted: " << buf;
+            if (isCoverage(m)) {
+                std::cout << "; coverage-float, " << fractionalTexels(m) << " fractional texel(s)";
+                const double ev = m.header.exactVisible, ec = m.header.exactCosineWeighted;
+                if (!std::isnan(ev) || !std::isnan(ec))
+                    std::cout << ", exact " << exactText(ev) << " / " << exactText(ec);
+            }
+            std::cout << "\n";
         }
     }
     return 0;
@@ -246,39 +299,51 @@ int diff(const std::vector<std::string>& args) {
     }
     int64_t texels = 0, differing = 0, framesOver = 0, offSilhouette = 0;
     double maxVisible = 0, maxCosine = 0, sumVisible = 0, sumCosine = 0;
+    // Texels compare by value (vismapTexelValue): a binary map is a coverage map of 0s and 1s.
+    // Where a coverage map takes part, the largest |difference| of a texel is reported too.
+    bool anyCoverage = false;
+    double maxTexelDiff = 0;
     for (const auto& [a, b] : pairs) {
         Vismap ma = pbrt::readVismapFile(a), mb = pbrt::readVismapFile(b);
         if (ma.header.frameType != mb.header.frameType || ma.header.width != mb.header.width ||
             ma.header.height != mb.header.height)
             throw std::runtime_error("'" + a + "' and '" + b +
                                      "' are different kinds of vismap (frame type or resolution)");
+        const bool coverage = isCoverage(ma) || isCoverage(mb);
+        anyCoverage = anyCoverage || coverage;
         int64_t d = 0, off = 0;
+        double maxDiff = 0;
         const int W = static_cast<int>(ma.header.width), H = static_cast<int>(ma.header.height);
+        auto value = [&](const Vismap& m, size_t f, int i, int j) {
+            return pbrt::vismapTexelValue(m, static_cast<int>(f), static_cast<size_t>(j) * W + i);
+        };
         // A texel lies on a silhouette when its 3x3 neighbourhood on the face is not uniform in
         // one of the maps (texels at a face's edge count as on it: the neighbour is elsewhere).
         auto onSilhouette = [&](const Vismap& m, size_t f, int i, int j) {
-            uint8_t v = m.at(static_cast<int>(f), i, j);
+            const double v = value(m, f, i, j);
             for (int dj = -1; dj <= 1; ++dj)
                 for (int di = -1; di <= 1; ++di) {
                     int x = i + di, y = j + dj;
                     if (x < 0 || y < 0 || x >= W || y >= H) return true;
-                    if (m.at(static_cast<int>(f), x, y) != v) return true;
+                    if (value(m, f, x, y) != v) return true;
                 }
             return false;
         };
-        for (size_t f = 0; f < ma.faces.size(); ++f)
+        for (size_t f = 0; f < ma.header.faceCount; ++f)
             for (int j = 0; j < H; ++j)
                 for (int i = 0; i < W; ++i) {
-                    if (ma.at(static_cast<int>(f), i, j) == mb.at(static_cast<int>(f), i, j))
-                        continue;
+                    const double va = value(ma, f, i, j), vb = value(mb, f, i, j);
+                    if (va == vb) continue;
                     ++d;
+                    maxDiff = std::max(maxDiff, std::abs(va - vb));
                     if (!onSilhouette(ma, f, i, j) && !onSilhouette(mb, f, i, j)) ++off;
                 }
+        maxTexelDiff = std::max(maxTexelDiff, maxDiff);
         offSilhouette += off;
         pbrt::VisibleFractions fa = pbrt::visibleFractions(ma), fb = pbrt::visibleFractions(mb);
         double dv = std::abs(fa.visible - fb.visible),
                dc = std::abs(fa.cosineWeighted - fb.cosineWeighted);
-        texels += static_cast<int64_t>(ma.faces.size() * ma.faces[0].size());
+        texels += static_cast<int64_t>(ma.header.faceCount) * W * H;
         differing += d;
         maxVisible = std::max(maxVisible, dv);
         maxCosine = std::max(maxCosine, dc);
@@ -288,8 +353,15 @@ int diff(const std::vector<std::string>& args) {
         framesOver += over;
         if (d > 0) {
             char buf[128];
-            std::snprintf(buf, sizeof buf, "%lld texels differ, fractions differ by %.3g / %.3g",
-                          static_cast<long long>(d), dv, dc);
+            if (coverage)
+                std::snprintf(buf, sizeof buf,
+                              "%lld texels differ (by at most %.3g), fractions differ by %.3g / "
+                              "%.3g",
+                              static_cast<long long>(d), maxDiff, dv, dc);
+            else
+                std::snprintf(buf, sizeof buf,
+                              "%lld texels differ, fractions differ by %.3g / %.3g",
+                              static_cast<long long>(d), dv, dc);
             std::cout << a << " vs " << b << ": " << buf << (over ? " (above tolerance)" : "")
                       << "\n";
         }
@@ -303,7 +375,12 @@ int diff(const std::vector<std::string>& args) {
                   texels ? 100.0 * differing / texels : 0.0, static_cast<long long>(offSilhouette),
                   maxVisible, pairs.empty() ? 0.0 : sumVisible / pairs.size(), maxCosine,
                   pairs.empty() ? 0.0 : sumCosine / pairs.size());
-    std::cout << buf << "\n";
+    std::cout << buf;
+    if (anyCoverage) {
+        std::snprintf(buf, sizeof buf, "; a texel differs by at most %.3g", maxTexelDiff);
+        std::cout << buf;
+    }
+    std::cout << "\n";
     if (framesOver > 0) {
         std::cout << framesOver << " frame(s) above tolerance\n";
         return 1;

@@ -1,14 +1,18 @@
-// The vismap file format: one frame of binary visibility (1 = unoccluded / sky visible,
-// 0 = blocked), written by the "vismap" and "hemicube_vismap" films and the fast hemicube
-// integrators, read by the tools and tests. This header and vismap.cpp are the only code that
-// knows the bytes; docs/formats.md describes them byte by byte.
+// The vismap file format: one frame of visibility (1 = unoccluded / sky visible, 0 = blocked),
+// written by the "vismap" and "hemicube_vismap" films and the fast hemicube integrators, read by
+// the tools and tests. A frame is binary (texel encoding BinaryRle, format version 1: each texel
+// 0 or 1) or fractional (CoverageFloat, format version 2: each texel the visible fraction of its
+// solid angle, a float in [0, 1], plus optional exact per-frame fractions in the header). This
+// header and vismap.cpp are the only code that knows the bytes; docs/formats.md describes them byte
+// by byte.
 //
 // A frame is one of
 //   Image  : one width x height image in some parameterization (e.g. the hemisphere camera);
 //   Local  : a hemicube above a vertex, in the frame's own axes (camera +z = view = normal):
 //            5 faces +X, -X, +Y, -Y, +Z of R x R texels. Only the upper half of each side face
 //            is above the horizon; the writer stores full faces with the lower halves forced
-//            to 0 and the reader rejects a 1 below the horizon (see vismapClearBelowHorizon);
+//            to 0 and the reader rejects a 1 (a nonzero coverage) below the horizon (see
+//            vismapClearBelowHorizon);
 //   Global : a cube map in world axes: 6 faces +X, -X, +Y, -Y, +Z, -Z of R x R texels.
 // Faces, their orientation and the horizon are core/hemicube.h's (the OpenGL cube map order and
 // orientation); the file's face i is CubeFace(i). Every face or image is row-major,
@@ -19,6 +23,11 @@
 // the byte offset: a newer format version, an unknown texel encoding, sizes above the limits
 // (checked before anything is allocated), malformed run-length streams, any mismatch.
 //
+// Binary maps fill `faces`. Coverage maps fill `coverage`; their `faces` is the binary view
+// (1 where coverage >= 0.5, else 0), which the reader fills and vismapUpdateBinaryView
+// recomputes, so every consumer of `faces` keeps working on either kind; the writer ignores the
+// binary view of a coverage map. vismapTexelValue reads a texel of either kind as a double.
+//
 // Typical use:
 //     Vismap map = makeVismap(VismapFrameType::Local, 32, 32);
 //     map.header.position = p; map.header.view = n; map.header.up = u;
@@ -26,10 +35,17 @@
 //     map.at(face, i, j) = 1;                       // or fill map.faces[face] directly
 //     writeVismapFile("out/foo.17.vismap", map);   // atomic: temporary + rename
 //     Vismap back = readVismapFile("out/foo.17.vismap");
+//
+//     Vismap c = makeCoverageVismap(VismapFrameType::Local, 32, 32);
+//     c.coverageAt(face, i, j) = 0.375f;            // or fill c.coverage[face] directly
+//     c.header.exactVisible = 0.8125;               // optional; NaN = not given
+//     vismapUpdateBinaryView(c);                    // only if this code reads c.faces itself
+//     writeVismapFile("out/foo.17.vismap", c);      // version 2, set by the writer
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,11 +75,23 @@ class VismapError : public std::runtime_error {
 enum class VismapFrameType : uint8_t { Image = 0, Local = 1, Global = 2 };
 // How the texels are laid out; implied by the frame type in version 1 (stored and checked).
 enum class VismapLayout : uint8_t { Image = 0, CubeFaces = 1 };
-// How texel values are stored per face. Only BinaryRle is implemented; Coverage16 (fractional
-// coverage quantized to 16 bits per texel) is reserved for a later version and rejected.
-enum class VismapTexelEncoding : uint8_t { BinaryRle = 0, Coverage16 = 1 };
+// How texel values are stored per face (docs/formats.md):
+//   BinaryRle     : 0/1 texels as alternating run lengths (format version 1);
+//   Coverage16    : fractional coverage quantized to 16 bits; reserved, rejected by reader and
+//                   writer;
+//   CoverageFloat : per texel the visible (unoccluded) fraction of its solid angle, a float32 in
+//                   [0, 1] (1 = fully visible), as runs of equal values (format version 2).
+enum class VismapTexelEncoding : uint8_t { BinaryRle = 0, Coverage16 = 1, CoverageFloat = 2 };
 
-constexpr uint32_t kVismapVersion = 1;
+// The newest format version this code reads. A file's version follows from its texel encoding
+// (vismapVersionFor): BinaryRle files are version 1, byte for byte as before version 2 existed;
+// CoverageFloat files are version 2. The reader accepts versions 1 and 2 with exactly that
+// pairing and refuses newer ones; the writer sets the version from the encoding itself.
+constexpr uint32_t kVismapVersion = 2;
+// 1 for BinaryRle, 2 for CoverageFloat (and for the reserved Coverage16, never written).
+constexpr uint32_t vismapVersionFor(VismapTexelEncoding encoding) {
+    return encoding == VismapTexelEncoding::BinaryRle ? 1u : 2u;
+}
 // Per face (or image): width * height must not exceed this (16384^2 texels), and each side
 // must be in [1, kVismapMaxSide]. Checked before allocating.
 constexpr uint64_t kVismapMaxTexelsPerFace = uint64_t(16384) * 16384;
@@ -78,9 +106,13 @@ constexpr uint32_t kVismapReservedFlagsMask = 0x0000FFFFu;
 const char* vismapFaceName(VismapFrameType type, int face);
 // "image", "local", "global" (as pbrt-vismap prints them), or "frame type N".
 std::string vismapFrameTypeName(VismapFrameType type);
+// "binary-rle", "coverage-16", "coverage-float" (as pbrt-vismap prints them), or
+// "texel encoding N".
+std::string vismapTexelEncodingName(VismapTexelEncoding encoding);
 
 struct VismapHeader {
-    uint32_t version = kVismapVersion;
+    // vismapVersionFor(texelEncoding) in a file read; the writer ignores it and writes that.
+    uint32_t version = vismapVersionFor(VismapTexelEncoding::BinaryRle);
     VismapFrameType frameType = VismapFrameType::Image;
     uint32_t width = 0, height = 0;  // per face; R, R for Local and Global
     uint32_t faceCount = 1;          // 1 (Image), 5 (Local) or 6 (Global)
@@ -88,18 +120,38 @@ struct VismapHeader {
     int64_t frameIndex = 0;  // the frame's index in its sequence
     uint32_t flags = 0;
     VismapTexelEncoding texelEncoding = VismapTexelEncoding::BinaryRle;
+    // CoverageFloat maps only (stored in the version-2 header extension): the frame's exact
+    // visible fractions as the integrator that made it computed them, solid-angle weighted
+    // (vismap_stats.h's visible_fraction) and cosine weighted
+    // (cosine_weighted_visible_fraction). Each is NaN = not given, or finite in [0, 1]; the writer
+    // refuses anything else, and a non-NaN value in a BinaryRle map. Finite values round-trip bit
+    // for bit; NaN is stored as the canonical quiet NaN 0x7FF8000000000000.
+    double exactVisible = std::numeric_limits<double>::quiet_NaN();
+    double exactCosineWeighted = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Vismap {
     VismapHeader header;
-    // header.faceCount arrays of width * height texels, each 0 or 1, in file face order.
+    // header.faceCount arrays of width * height texels, each 0 or 1, in file face order. For a
+    // CoverageFloat map this is the binary view of `coverage` (1 where coverage >= 0.5, else 0):
+    // filled by the reader and makeCoverageVismap, recomputed by vismapUpdateBinaryView, ignored
+    // by the writer.
     std::vector<std::vector<uint8_t>> faces;
+    // CoverageFloat maps only (empty otherwise): header.faceCount arrays of width * height
+    // visible fractions in [0, 1], laid out as `faces`.
+    std::vector<std::vector<float>> coverage;
 
     uint8_t& at(int face, uint32_t i, uint32_t j) {
         return faces[static_cast<size_t>(face)][static_cast<size_t>(j) * header.width + i];
     }
     uint8_t at(int face, uint32_t i, uint32_t j) const {
         return faces[static_cast<size_t>(face)][static_cast<size_t>(j) * header.width + i];
+    }
+    float& coverageAt(int face, uint32_t i, uint32_t j) {
+        return coverage[static_cast<size_t>(face)][static_cast<size_t>(j) * header.width + i];
+    }
+    float coverageAt(int face, uint32_t i, uint32_t j) const {
+        return coverage[static_cast<size_t>(face)][static_cast<size_t>(j) * header.width + i];
     }
 };
 
@@ -110,19 +162,35 @@ VismapLayout vismapLayout(VismapFrameType type);
 // A Vismap with the header's type, sizes and face count set and every texel `fill`. For Local
 // and Global frames width and height are both R. Throws VismapError if the sizes are invalid.
 Vismap makeVismap(VismapFrameType type, uint32_t width, uint32_t height, uint8_t fill = 0);
+// The same for a CoverageFloat map (version 2, exact fractions NaN): every coverage texel `fill`
+// and `faces` its binary view. Throws VismapError if the sizes are invalid or `fill` is not in
+// [0, 1].
+Vismap makeCoverageVismap(VismapFrameType type, uint32_t width, uint32_t height, float fill = 0);
 
-// Sets every below-horizon texel of a Local frame to 0 (no-op for other frame types). The horizon
+// Recomputes the binary view of a CoverageFloat map: faces[f][k] = coverage[f][k] >= 0.5 (faces
+// resized to match coverage). No-op for other encodings.
+void vismapUpdateBinaryView(Vismap& map);
+
+// Texel `index` (j * width + i) of face `face`: the coverage of a CoverageFloat map, else 1 or 0
+// (faces nonzero or not). The caller keeps face and index in range.
+double vismapTexelValue(const Vismap& map, int face, size_t index);
+
+// Sets every below-horizon texel of a Local frame to 0, in `faces` and in `coverage` where that
+// holds faces (no-op for other frame types). The horizon
 // is core/hemicube.h's (localTexelRange / aboveHorizon): +X columns i < R/2, -X columns
 // i >= R/2, +Y rows j >= R/2, -Y rows j < R/2 are above; +Z is entirely above.
 void vismapClearBelowHorizon(Vismap& map);
 
-// Checks a header on its own (frame type, layout, sizes and limits, face count, encoding, flags,
-// finite vectors); throws VismapError(name, kNoOffset, reason).
+// Checks a header on its own as the writer does (frame type, layout, sizes and limits, face
+// count, encoding, flags, finite vectors, exact fractions; not the version, which the writer
+// sets); throws VismapError(name, kNoOffset, reason).
 void validateVismapHeader(const VismapHeader& header, const std::string& name);
 
-// The file's bytes. Validates the header and the faces (count, sizes, texels 0/1) and throws
-// VismapError (name "vismap writer") if anything is off; below-horizon texels of a Local frame are
-// written as 0 whatever the input holds.
+// The file's bytes. Validates the header and the faces (count, sizes, texels 0/1; for a
+// CoverageFloat map the coverage arrays instead, every value finite in [0, 1], -0.0 written as
+// +0) and throws VismapError (name "vismap writer") if anything is off; below-horizon texels of a
+// Local frame are written as 0 whatever the input holds. The version written is
+// vismapVersionFor(header.texelEncoding), whatever header.version says.
 std::string encodeVismap(const Vismap& map);
 
 // What a file holds, without decoding (or allocating) any texels: the header and where each
@@ -131,6 +199,7 @@ std::string encodeVismap(const Vismap& map);
 struct VismapFileInfo {
     VismapHeader header;
     uint64_t fileBytes = 0;
+    uint64_t headerBytes = 0;           // 120 (version 1) or 136 (version 2)
     std::vector<uint64_t> faceOffsets;  // byte offset of each face's stream in the file
     std::vector<uint32_t> faceBytes;    // and its length
 };
@@ -146,10 +215,12 @@ void writeVismapFile(const std::string& path, const Vismap& map);
 Vismap readVismapFile(const std::string& path);
 
 // For --resume: whether `path` is a whole, valid vismap (its CRC checks) of the given frame
-// type and size (per face) for frame `frameIndex` placed at `cameraToWorld` (the position bit
-// for bit, view and up to 1e-12). False for a missing, truncated, corrupt or different file.
+// type, size (per face) and texel encoding for frame `frameIndex` placed at `cameraToWorld` (the
+// position bit for bit, view and up to 1e-12). False for a missing, truncated, corrupt or
+// different file.
 bool vismapFileHoldsFrame(const std::string& path, VismapFrameType type, uint32_t width,
-                          uint32_t height, int64_t frameIndex, const Mat4& cameraToWorld);
+                          uint32_t height, int64_t frameIndex, const Mat4& cameraToWorld,
+                          VismapTexelEncoding encoding = VismapTexelEncoding::BinaryRle);
 
 // CRC-32 (IEEE 802.3 polynomial 0x04C11DB7, reflected; the checksum of PNG and gzip), written
 // here rather than taken from zlib: crc32Ieee("123456789", 9) == 0xCBF43926.

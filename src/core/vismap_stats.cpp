@@ -63,14 +63,16 @@ VisibleFractions localFractions(const Vismap& map) {
     const int R = static_cast<int>(map.header.width);
     std::shared_ptr<const HemicubeWeights> w = sharedHemicubeWeights(R);
     double solid = 0, cosine = 0;
-    for (int f = 0; f < static_cast<int>(map.faces.size()); ++f) {
+    for (int f = 0; f < static_cast<int>(map.header.faceCount); ++f) {
         CubeFace face = *cubeFaceFromIndex(f);
         for (int j = 0; j < R; ++j)
-            for (int i = 0; i < R; ++i)
-                if (map.at(f, i, j)) {
-                    solid += w->localSolidAngle(face, i, j);
-                    cosine += w->cosineWeight(face, i, j);
+            for (int i = 0; i < R; ++i) {
+                const double v = vismapTexelValue(map, f, size_t(j) * R + i);
+                if (v != 0) {
+                    solid += v * w->localSolidAngle(face, i, j);
+                    cosine += v * w->cosineWeight(face, i, j);
                 }
+            }
     }
     return {solid / (2 * M_PI), cosine};
 }
@@ -83,12 +85,14 @@ VisibleFractions globalFractions(const Vismap& map) {
     for (int f = 0; f < kCubeFaceCount; ++f) {
         CubeFace face = *cubeFaceFromIndex(f);
         for (int j = 0; j < R; ++j)
-            for (int i = 0; i < R; ++i)
-                if (map.at(f, i, j)) {
-                    solid += w->solidAngle(face, i, j);
-                    cosine += clampedCosine(face, double(i) / R, double(j) / R, double(i + 1) / R,
-                                            double(j + 1) / R, axis, 2);
+            for (int i = 0; i < R; ++i) {
+                const double v = vismapTexelValue(map, f, size_t(j) * R + i);
+                if (v != 0) {
+                    solid += v * w->solidAngle(face, i, j);
+                    cosine += v * clampedCosine(face, double(i) / R, double(j) / R,
+                                                double(i + 1) / R, double(j + 1) / R, axis, 2);
                 }
+            }
     }
     return {solid / (4 * M_PI), cosine / M_PI};
 }
@@ -105,8 +109,8 @@ VisibleFractions imageFractions(const Vismap& map) {
         double rowSolid = (std::cos(t0) - std::cos(t1)) * dphi;
         double s0 = std::sin(t0), s1 = std::sin(t1);
         double rowCosine = 0.5 * (s1 * s1 - s0 * s0) * dphi;
-        uint32_t visible = 0;
-        for (uint32_t x = 0; x < W; ++x) visible += map.at(0, x, y);
+        double visible = 0;  // a count of texels for a binary map: exact
+        for (uint32_t x = 0; x < W; ++x) visible += vismapTexelValue(map, 0, size_t(y) * W + x);
         solid += visible * rowSolid;
         cosine += visible * rowCosine;
     }

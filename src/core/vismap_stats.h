@@ -1,4 +1,6 @@
-// Visible fractions of a vismap, from the exact texel weights of src/core/hemicube.h.
+// Visible fractions of a vismap, from the exact texel weights of src/core/hemicube.h. Each
+// texel counts with its value (vismapTexelValue): 0 or 1 in a binary map, its visible fraction in
+// a coverage map, whose fractions are thus the weighted sums of its coverage.
 //
 //   visible_fraction: solid-angle weighted, over the hemisphere (local frames, hemisphere
 //     images) or the whole sphere (global frames);

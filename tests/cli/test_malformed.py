@@ -580,8 +580,8 @@ class Vismaps(unittest.TestCase):
         c["wrong_magic"] = (b"\x88" + d[1:], 0, "not a vismap file", False)
         c["text_mode_magic"] = (d[:7] + b"\r\n" + d[8:], 0, "not a vismap file", False)
         c["png"] = (b"\x89PNG\r\n\x1a\n" + d[8:], 0, "not a vismap file", False)
-        c["future_version"] = (patch(d, 8, "I", 2, seal=False), 8,
-                               "format version 2 is newer than this reader", False)
+        c["future_version"] = (patch(d, 8, "I", 3, seal=False), 8,
+                               "format version 3 is newer than this reader", False)
         c["version_4294967295"] = (patch(d, 8, "I", 0xFFFFFFFF, seal=False), 8, "is newer",
                                    False)
         c["version_0"] = (patch(d, 8, "I", 0, seal=False), 8, "invalid format version 0", False)

@@ -16,6 +16,7 @@
 
 #include "core/hemicube.h"
 #include "core/rle.h"
+#include "core/vismap_stats.h"
 
 namespace pbrt {
 namespace {
@@ -94,9 +95,25 @@ void expectSame(const Vismap& a, const Vismap& b) {
     EXPECT_EQ(bits(x.position), bits(y.position));
     EXPECT_EQ(bits(x.view), bits(y.view));
     EXPECT_EQ(bits(x.up), bits(y.up));
+    auto bits64 = [](double d) {
+        uint64_t u;
+        std::memcpy(&u, &d, 8);
+        return u;
+    };
+    EXPECT_EQ(bits64(x.exactVisible), bits64(y.exactVisible));
+    EXPECT_EQ(bits64(x.exactCosineWeighted), bits64(y.exactCosineWeighted));
     ASSERT_EQ(a.faces.size(), b.faces.size());
     for (size_t f = 0; f < a.faces.size(); ++f)
         EXPECT_TRUE(a.faces[f] == b.faces[f]) << "face " << f;
+    // Coverage bit for bit (memcmp: 0.0 and -0.0 differ).
+    ASSERT_EQ(a.coverage.size(), b.coverage.size());
+    for (size_t f = 0; f < a.coverage.size(); ++f) {
+        ASSERT_EQ(a.coverage[f].size(), b.coverage[f].size()) << "face " << f;
+        EXPECT_EQ(std::memcmp(a.coverage[f].data(), b.coverage[f].data(),
+                              a.coverage[f].size() * sizeof(float)),
+                  0)
+            << "coverage of face " << f;
+    }
 }
 
 void fillRandom(Vismap& map, std::mt19937& rng, double density) {
@@ -465,18 +482,27 @@ TEST(VismapAdversarialTest, BadMagic) {
 
 TEST(VismapAdversarialTest, FutureVersionIsRejected) {
     std::string file = encodeVismap(sampleLocal());
-    writeU32(file, kVersionAt, 2);
+    writeU32(file, kVersionAt, 3);
     fixCrc(file);
     VismapError e = decodeError(file);
-    expectContains(e, "version 2 is newer");
+    expectContains(e, "version 3 is newer");
     EXPECT_EQ(e.offset(), kVersionAt);
     writeU32(file, kVersionAt, 0);
     fixCrc(file);
     expectContains(decodeError(file), "version 0");
-    // The writer writes only the current version.
-    Vismap map = sampleLocal();
-    map.header.version = 2;
-    EXPECT_THROW(encodeVismap(map), VismapError);
+    // Version 2 is known, but holds coverage-float texels only.
+    writeU32(file, kVersionAt, 2);
+    fixCrc(file);
+    VismapError binaryV2 = decodeError(file);
+    expectContains(binaryV2, "stored as format version 1");
+    EXPECT_EQ(binaryV2.offset(), kEncodingAt);
+    // The writer sets the version from the encoding, whatever the header says.
+    const std::string reference = encodeVismap(sampleLocal());
+    for (uint32_t v : {0u, 2u, 3u, 0xFFFFFFFFu}) {
+        Vismap map = sampleLocal();
+        map.header.version = v;
+        EXPECT_EQ(encodeVismap(map), reference) << "version " << v;
+    }
 }
 
 TEST(VismapAdversarialTest, UnknownTexelEncodingIsRejected) {
@@ -628,6 +654,672 @@ TEST(VismapTest, TypicalCubeMapIsFarSmallerThanOneBitPerTexel) {
     // An unoccluded vertex: the whole local hemicube in a few bytes past the header.
     Vismap open = makeVismap(VismapFrameType::Local, 32, 32, 1);
     EXPECT_LT(encodeVismap(open).size(), 120u + 5 * 4 + 4 + 5 * 70);
+}
+
+// ---- Coverage maps (texel encoding CoverageFloat, format version 2) ----------------------------
+
+constexpr size_t kExactVisibleAt = 120, kExactCosineAt = 128, kHeaderBytesV2 = 136;
+
+uint64_t readU64(const std::string& s, size_t at) {
+    uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= uint64_t(uint8_t(s[at + i])) << (8 * i);
+    return v;
+}
+uint64_t doubleBits(double d) {
+    uint64_t u;
+    std::memcpy(&u, &d, 8);
+    return u;
+}
+double doubleFromBits(uint64_t u) {
+    double d;
+    std::memcpy(&d, &u, 8);
+    return d;
+}
+
+// A coverage face stream from (run length, value bits) pairs, as docs/formats.md spells it.
+std::vector<uint8_t> coverageStream(const std::vector<std::pair<uint32_t, uint32_t>>& runs) {
+    std::vector<uint8_t> out;
+    for (const auto& [length, bits] : runs) {
+        rleWriteVarint(length, out);
+        for (int i = 0; i < 4; ++i) out.push_back(uint8_t(bits >> (8 * i)));
+    }
+    return out;
+}
+uint32_t floatBits(float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    return u;
+}
+
+// Random visible fractions: mostly fractional, with runs of 0 and 1 and awkward values.
+void fillRandomCoverage(Vismap& map, std::mt19937& rng) {
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::uniform_int_distribution<int> kind(0, 9);
+    const float special[] = {0.0f,
+                             1.0f,
+                             std::nextafter(1.0f, 0.0f),
+                             std::numeric_limits<float>::denorm_min(),
+                             std::numeric_limits<float>::min(),
+                             0.5f,
+                             std::nextafter(0.5f, 0.0f)};
+    for (auto& face : map.coverage) {
+        for (size_t k = 0; k < face.size(); ++k) {
+            const int c = kind(rng);
+            if (c < 5)
+                face[k] = u(rng);
+            else if (c < 7 && k > 0)
+                face[k] = face[k - 1];  // runs
+            else
+                face[k] = special[size_t(kind(rng)) % (sizeof special / sizeof *special)];
+        }
+    }
+    vismapUpdateBinaryView(map);
+}
+
+Vismap sampleCoverageLocal(uint32_t R = 4, uint32_t seed = 11) {
+    Vismap map = makeCoverageVismap(VismapFrameType::Local, R, R);
+    map.header.position = {0.25, -1.5, 3.0};
+    map.header.frameIndex = 23;
+    map.header.exactVisible = 0.625;
+    map.header.exactCosineWeighted = 0.71875;
+    std::mt19937 rng(seed);
+    fillRandomCoverage(map, rng);
+    vismapClearBelowHorizon(map);
+    return map;
+}
+
+TEST(VismapCoverageTest, MakeUpdateAndTexelValue) {
+    Vismap map = makeCoverageVismap(VismapFrameType::Global, 4, 4, 0.75f);
+    EXPECT_EQ(map.header.texelEncoding, VismapTexelEncoding::CoverageFloat);
+    EXPECT_EQ(map.header.version, 2u);
+    EXPECT_TRUE(std::isnan(map.header.exactVisible));
+    EXPECT_TRUE(std::isnan(map.header.exactCosineWeighted));
+    ASSERT_EQ(map.coverage.size(), 6u);
+    ASSERT_EQ(map.faces.size(), 6u);
+    for (int f = 0; f < 6; ++f) {
+        ASSERT_EQ(map.coverage[f].size(), 16u);
+        for (size_t k = 0; k < 16; ++k) {
+            EXPECT_EQ(map.coverage[f][k], 0.75f);
+            EXPECT_EQ(map.faces[f][k], 1);
+            EXPECT_EQ(vismapTexelValue(map, f, k), 0.75);
+        }
+    }
+    // The binary view: 1 where coverage >= 0.5.
+    map.coverageAt(2, 1, 3) = 0.5f;
+    map.coverageAt(2, 2, 3) = std::nextafter(0.5f, 0.0f);
+    map.coverageAt(2, 3, 3) = 0.0f;
+    vismapUpdateBinaryView(map);
+    EXPECT_EQ(map.at(2, 1, 3), 1);
+    EXPECT_EQ(map.at(2, 2, 3), 0);
+    EXPECT_EQ(map.at(2, 3, 3), 0);
+    EXPECT_EQ(vismapTexelValue(map, 2, 3 * 4 + 2), double(std::nextafter(0.5f, 0.0f)));
+    EXPECT_EQ(makeCoverageVismap(VismapFrameType::Image, 3, 2, 0.25f).faces[0][5], 0);
+    // Binary maps: the 0/1 texels, no coverage; the update is a no-op.
+    Vismap binary = makeVismap(VismapFrameType::Image, 3, 2, 1);
+    binary.at(0, 2, 1) = 0;
+    EXPECT_EQ(vismapTexelValue(binary, 0, 0), 1.0);
+    EXPECT_EQ(vismapTexelValue(binary, 0, 5), 0.0);
+    vismapUpdateBinaryView(binary);
+    EXPECT_TRUE(binary.coverage.empty());
+    EXPECT_EQ(binary.faces[0], std::vector<uint8_t>({1, 1, 1, 1, 1, 0}));
+    // Bad fills and sizes.
+    EXPECT_THROW(makeCoverageVismap(VismapFrameType::Image, 2, 2, 1.5f), VismapError);
+    EXPECT_THROW(makeCoverageVismap(VismapFrameType::Image, 2, 2, -0.25f), VismapError);
+    EXPECT_THROW(makeCoverageVismap(VismapFrameType::Image, 2, 2, std::nanf("")), VismapError);
+    EXPECT_THROW(makeCoverageVismap(VismapFrameType::Local, 3, 3), VismapError);
+    EXPECT_EQ(vismapVersionFor(VismapTexelEncoding::BinaryRle), 1u);
+    EXPECT_EQ(vismapVersionFor(VismapTexelEncoding::CoverageFloat), 2u);
+    EXPECT_EQ(kVismapVersion, 2u);
+    EXPECT_EQ(vismapTexelEncodingName(VismapTexelEncoding::BinaryRle), "binary-rle");
+    EXPECT_EQ(vismapTexelEncodingName(VismapTexelEncoding::CoverageFloat), "coverage-float");
+}
+
+TEST(VismapCoverageTest, ClearBelowHorizonZeroesCoverage) {
+    const uint32_t R = 8;
+    Vismap map = makeCoverageVismap(VismapFrameType::Local, R, R, 0.75f);
+    vismapClearBelowHorizon(map);
+    for (int f = 0; f < 5; ++f)
+        for (uint32_t j = 0; j < R; ++j)
+            for (uint32_t i = 0; i < R; ++i) {
+                const bool above = aboveHorizon(static_cast<CubeFace>(f), int(i), int(j), int(R));
+                EXPECT_EQ(map.coverageAt(f, i, j), above ? 0.75f : 0.0f);
+                EXPECT_EQ(map.at(f, i, j), above ? 1 : 0);
+            }
+}
+
+TEST(VismapCoverageTest, LocalGlobalAndImageMapsRoundTripBitExactly) {
+    std::mt19937 rng(77);
+    for (uint32_t R : {2u, 4u, 6u, 16u, 64u, 128u}) {
+        SCOPED_TRACE("R = " + std::to_string(R));
+        Vismap global = makeCoverageVismap(VismapFrameType::Global, R, R);
+        global.header.frameIndex = R;
+        global.header.view = {0.0, -0.0, 1.0};
+        fillRandomCoverage(global, rng);
+        Vismap back = decodeVismap(encodeVismap(global), "mem");
+        expectSame(back, global);
+        EXPECT_EQ(back.header.version, 2u);
+
+        Vismap local = makeCoverageVismap(VismapFrameType::Local, R, R);
+        fillRandomCoverage(local, rng);
+        vismapClearBelowHorizon(local);
+        expectSame(decodeVismap(encodeVismap(local), "mem"), local);
+    }
+    for (const auto& [w, h] :
+         std::vector<std::pair<uint32_t, uint32_t>>{{1, 1}, {7, 3}, {64, 16}}) {
+        Vismap image = makeCoverageVismap(VismapFrameType::Image, w, h);
+        fillRandomCoverage(image, rng);
+        expectSame(decodeVismap(encodeVismap(image), "mem"), image);
+    }
+    // Re-encoding what was read gives the same bytes.
+    const std::string bytes = encodeVismap(sampleCoverageLocal(8));
+    EXPECT_EQ(encodeVismap(decodeVismap(bytes, "mem")), bytes);
+    // Files too.
+    TempDir dir;
+    const Vismap map = sampleCoverageLocal(16);
+    writeVismapFile(dir.file("c.vismap"), map);
+    expectSame(readVismapFile(dir.file("c.vismap")), map);
+}
+
+TEST(VismapCoverageTest, WriterIgnoresTheBinaryViewAndMasksBelowTheHorizon) {
+    const uint32_t R = 4;
+    Vismap map = makeCoverageVismap(VismapFrameType::Local, R, R, 0.875f);  // below too
+    const std::string reference = encodeVismap(map);
+    map.faces.clear();  // the writer reads coverage only
+    EXPECT_EQ(encodeVismap(map), reference);
+    map.faces.assign(5, std::vector<uint8_t>(R * R, 0));
+    EXPECT_EQ(encodeVismap(map), reference);
+    Vismap back = decodeVismap(reference, "mem");
+    for (int f = 0; f < 5; ++f)
+        for (uint32_t j = 0; j < R; ++j)
+            for (uint32_t i = 0; i < R; ++i) {
+                const bool above = aboveHorizon(static_cast<CubeFace>(f), int(i), int(j), int(R));
+                EXPECT_EQ(back.coverageAt(f, i, j), above ? 0.875f : 0.0f);
+                EXPECT_EQ(back.at(f, i, j), above ? 1 : 0);  // the binary view is filled
+            }
+    // The input is left alone.
+    for (const auto& face : map.coverage)
+        for (float c : face) ASSERT_EQ(c, 0.875f);
+    // -0.0 is written as +0 (and merges with +0 into one run).
+    Vismap zeros = makeCoverageVismap(VismapFrameType::Image, 4, 1, 0.0f);
+    zeros.coverage[0][1] = -0.0f;
+    Vismap plain = makeCoverageVismap(VismapFrameType::Image, 4, 1, 0.0f);
+    EXPECT_EQ(encodeVismap(zeros), encodeVismap(plain));
+    EXPECT_EQ(inspectVismap(encodeVismap(zeros), "z").faceBytes[0], 1u + 4u);
+}
+
+TEST(VismapCoverageTest, ExactFractionsRoundTripIncludingNaN) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<double> values = {nan,
+                                        0.0,
+                                        1.0,
+                                        0.5,
+                                        0.1,
+                                        -0.0,
+                                        std::nextafter(1.0, 0.0),
+                                        std::numeric_limits<double>::denorm_min()};
+    for (double a : values)
+        for (double b : values) {
+            Vismap map = sampleCoverageLocal(4);
+            map.header.exactVisible = a;
+            map.header.exactCosineWeighted = b;
+            const std::string bytes = encodeVismap(map);
+            Vismap back = decodeVismap(bytes, "mem");
+            expectSame(back, map);
+            EXPECT_EQ(readU64(bytes, kExactVisibleAt),
+                      std::isnan(a) ? 0x7FF8000000000000ull : doubleBits(a));
+            EXPECT_EQ(readU64(bytes, kExactCosineAt),
+                      std::isnan(b) ? 0x7FF8000000000000ull : doubleBits(b));
+        }
+    // Any NaN the caller holds is stored as the canonical one.
+    Vismap map = sampleCoverageLocal(4);
+    map.header.exactVisible = doubleFromBits(0xFFF8000000000001ull);  // negative, with payload
+    map.header.exactCosineWeighted = doubleFromBits(0x7FF0000000000001ull);  // signalling
+    const std::string bytes = encodeVismap(map);
+    EXPECT_EQ(readU64(bytes, kExactVisibleAt), 0x7FF8000000000000ull);
+    EXPECT_EQ(readU64(bytes, kExactCosineAt), 0x7FF8000000000000ull);
+    // The writer refuses anything else.
+    for (double bad :
+         {1.5, -0.25, std::nextafter(1.0, 2.0), -std::numeric_limits<double>::min(),
+          std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
+        Vismap m = sampleCoverageLocal(4);
+        m.header.exactVisible = bad;
+        EXPECT_THROW(encodeVismap(m), VismapError) << bad;
+        m = sampleCoverageLocal(4);
+        m.header.exactCosineWeighted = bad;
+        EXPECT_THROW(encodeVismap(m), VismapError) << bad;
+    }
+    // A binary map has nowhere to store them.
+    Vismap binary = sampleLocal();
+    binary.header.exactVisible = 0.5;
+    try {
+        encodeVismap(binary);
+        ADD_FAILURE() << "no error";
+    } catch (const VismapError& e) {
+        expectContains(e, "only a coverage-float map stores exact fractions");
+    }
+    // Read back from a binary file: not given.
+    Vismap back = decodeVismap(encodeVismap(sampleLocal()), "mem");
+    EXPECT_TRUE(std::isnan(back.header.exactVisible));
+    EXPECT_TRUE(std::isnan(back.header.exactCosineWeighted));
+}
+
+TEST(VismapCoverageTest, BinaryFilesStayVersion1ByteForByteAndCoverageFilesAreVersion2) {
+    // The example of docs/formats.md, as written before version 2 existed.
+    const std::string documented(
+        "\x89\x56\x49\x53\x4d\x41\x50\x0a\x01\x00\x00\x00\x00\x00\x00\x00"
+        "\xa1\x00\x00\x00\x00\x00\x00\x00\x01\x01\x01\x00\x02\x00\x00\x00"
+        "\x02\x00\x00\x00\x05\x00\x00\x00\x07\x00\x00\x00\x00\x00\x00\x00"
+        "\x00\x00\x00\x00\x00\x00\xf0\x3f\x00\x00\x00\x00\x00\x00\x00\x40"
+        "\x00\x00\x00\x00\x00\x00\x08\x40\x00\x00\x00\x00\x00\x00\x00\x00"
+        "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\xf0\x3f"
+        "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\xf0\x3f"
+        "\x00\x00\x00\x00\x00\x00\x00\x00\x04\x00\x00\x00\x01\x01\x01\x01"
+        "\x05\x00\x00\x00\x00\x01\x01\x01\x01\x03\x00\x00\x00\x00\x02\x02"
+        "\x02\x00\x00\x00\x02\x02\x03\x00\x00\x00\x00\x01\x03\x12\x1f\x90"
+        "\x38",
+        161);
+    Vismap example = makeVismap(VismapFrameType::Local, 2, 2, 1);
+    example.header.position = {1, 2, 3};
+    example.header.frameIndex = 7;
+    example.at(4, 0, 0) = 0;
+    EXPECT_EQ(example.header.version, 1u);
+    EXPECT_EQ(encodeVismap(example), documented);
+    Vismap read = decodeVismap(documented, "doc");
+    EXPECT_EQ(read.header.version, 1u);
+    EXPECT_EQ(read.header.texelEncoding, VismapTexelEncoding::BinaryRle);
+    EXPECT_TRUE(read.coverage.empty());
+    EXPECT_EQ(inspectVismap(documented, "doc").headerBytes, 120u);
+
+    // The same frame as coverage: version 2, encoding 2, the 16-byte extension, then the faces.
+    Vismap coverage = makeCoverageVismap(VismapFrameType::Local, 2, 2, 1.0f);
+    coverage.header.position = {1, 2, 3};
+    coverage.header.frameIndex = 7;
+    coverage.header.exactVisible = 0.9375;
+    coverage.coverageAt(4, 0, 0) = 0.25f;
+    const std::string c = encodeVismap(coverage);
+    EXPECT_EQ(readU32(c, kVersionAt), 2u);
+    EXPECT_EQ(uint8_t(c[kEncodingAt]), 2);
+    EXPECT_EQ(c.substr(kFlagsAt, 4), documented.substr(kFlagsAt, 4));
+    EXPECT_EQ(c.substr(kFrameTypeAt, 3), documented.substr(kFrameTypeAt, 3));
+    EXPECT_EQ(c.substr(kWidthAt, kHeaderBytes - kWidthAt),
+              documented.substr(kWidthAt, kHeaderBytes - kWidthAt));
+    EXPECT_EQ(readU64(c, kExactVisibleAt), doubleBits(0.9375));
+    EXPECT_EQ(readU64(c, kExactCosineAt), 0x7FF8000000000000ull);
+    const VismapFileInfo info = inspectVismap(c, "c");
+    EXPECT_EQ(info.headerBytes, kHeaderBytesV2);
+    EXPECT_EQ(info.faceOffsets[0], kHeaderBytesV2 + 4);
+    // +X: 1.0, 0, 1.0, 0 (column 0 above the horizon): four runs of one texel.
+    EXPECT_EQ(readU32(c, kHeaderBytesV2), 4u * 5u);
+    const std::vector<uint8_t> plusX =
+        coverageStream({{1, floatBits(1)}, {1, 0}, {1, floatBits(1)}, {1, 0}});
+    EXPECT_EQ(c.substr(kHeaderBytesV2 + 4, 20),
+              std::string(reinterpret_cast<const char*>(plusX.data()), plusX.size()));
+    // +Z: 0.25, then three texels of 1.0.
+    const std::vector<uint8_t> plusZ = coverageStream({{1, floatBits(0.25f)}, {3, floatBits(1)}});
+    EXPECT_EQ(c.substr(info.faceOffsets[4], info.faceBytes[4]),
+              std::string(reinterpret_cast<const char*>(plusZ.data()), plusZ.size()));
+    EXPECT_EQ(readU64(c, kFileSizeAt), c.size());
+    EXPECT_EQ(readU32(c, c.size() - 4), crc32Ieee(c.data(), c.size() - 4));
+    // The whole file: the coverage example of docs/formats.md.
+    const std::string documentedCoverage(
+        "\x89\x56\x49\x53\x4d\x41\x50\x0a\x02\x00\x00\x00\x00\x00\x00\x00"
+        "\xe6\x00\x00\x00\x00\x00\x00\x00\x01\x01\x01\x02\x02\x00\x00\x00"
+        "\x02\x00\x00\x00\x05\x00\x00\x00\x07\x00\x00\x00\x00\x00\x00\x00"
+        "\x00\x00\x00\x00\x00\x00\xf0\x3f\x00\x00\x00\x00\x00\x00\x00\x40"
+        "\x00\x00\x00\x00\x00\x00\x08\x40\x00\x00\x00\x00\x00\x00\x00\x00"
+        "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\xf0\x3f"
+        "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\xf0\x3f"
+        "\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\xee\x3f"
+        "\x00\x00\x00\x00\x00\x00\xf8\x7f\x14\x00\x00\x00\x01\x00\x00\x80"
+        "\x3f\x01\x00\x00\x00\x00\x01\x00\x00\x80\x3f\x01\x00\x00\x00\x00"
+        "\x14\x00\x00\x00\x01\x00\x00\x00\x00\x01\x00\x00\x80\x3f\x01\x00"
+        "\x00\x00\x00\x01\x00\x00\x80\x3f\x0a\x00\x00\x00\x02\x00\x00\x00"
+        "\x00\x02\x00\x00\x80\x3f\x0a\x00\x00\x00\x02\x00\x00\x80\x3f\x02"
+        "\x00\x00\x00\x00\x0a\x00\x00\x00\x01\x00\x00\x80\x3e\x03\x00\x00"
+        "\x80\x3f\x25\xb7\xa4\xef",
+        230);
+    EXPECT_EQ(c, documentedCoverage);
+    // A coverage map whose header.version says 1 is written as version 2 all the same.
+    coverage.header.version = 1;
+    EXPECT_EQ(encodeVismap(coverage), c);
+}
+
+TEST(VismapCoverageTest, RunMergingMakesAConstantFaceTiny) {
+    const uint32_t R = 512;
+    const std::string g = encodeVismap(makeCoverageVismap(VismapFrameType::Global, R, R, 0.25f));
+    // Each face: one run of 2^18 texels (a 3-byte varint) and its value.
+    EXPECT_EQ(g.size(), kHeaderBytesV2 + 6 * (4 + 3 + 4) + 4);
+    const VismapFileInfo info = inspectVismap(
+        encodeVismap(makeCoverageVismap(VismapFrameType::Local, R, R, 0.25f)), "local");
+    EXPECT_EQ(info.faceBytes[4], 3u + 4u);             // +Z: one run
+    EXPECT_EQ(info.faceBytes[2], 2u * (3u + 4u));      // +Y: 0 below, 0.25 above
+    EXPECT_EQ(info.faceBytes[3], 2u * (3u + 4u));      // -Y: 0.25 above, 0 below
+    EXPECT_EQ(info.faceBytes[0], 2u * R * (2u + 4u));  // +X: two runs a row
+    // Equal neighbours merge whatever produced them.
+    Vismap image = makeCoverageVismap(VismapFrameType::Image, 6, 1, 0.0f);
+    image.coverage[0] = {0.5f, 0.5f, 0.5f, 0.125f, 0.125f, 0.5f};
+    EXPECT_EQ(inspectVismap(encodeVismap(image), "i").faceBytes[0], 3u * (1u + 4u));
+}
+
+TEST(VismapCoverageTest, WriterRejectsBadCoverage) {
+    auto expectRejected = [](const Vismap& map, const std::string& text) {
+        try {
+            encodeVismap(map);
+            ADD_FAILURE() << "no error for " << text;
+        } catch (const VismapError& e) {
+            expectContains(e, text);
+        }
+    };
+    for (float bad : {1.0000001f, -0.25f, std::nanf(""), std::numeric_limits<float>::infinity(),
+                      -std::numeric_limits<float>::denorm_min()}) {
+        Vismap map = sampleCoverageLocal(4);
+        map.coverage[4][5] = bad;
+        expectRejected(map, "face +Z texel (1, 1) has coverage");
+    }
+    Vismap map = sampleCoverageLocal(4);
+    map.coverage.pop_back();
+    expectRejected(map, "coverage array");
+    map = sampleCoverageLocal(4);
+    map.coverage[2].push_back(0);
+    expectRejected(map, "face +Y holds 17 texels");
+    Vismap binary = sampleLocal();
+    binary.coverage = sampleCoverageLocal(4).coverage;
+    expectRejected(binary, "holds coverage arrays");
+    Vismap reserved = sampleCoverageLocal(4);
+    reserved.header.texelEncoding = VismapTexelEncoding::Coverage16;
+    expectRejected(reserved, "reserved");
+}
+
+TEST(VismapCoverageTest, EveryTruncationAndEveryFlippedByteIsRejected) {
+    const Vismap map = sampleCoverageLocal(4);
+    const std::string file = encodeVismap(map);
+    for (size_t n = 0; n < file.size(); ++n) {
+        SCOPED_TRACE("prefix of " + std::to_string(n) + " bytes");
+        expectContains(decodeError(file.substr(0, n)), "truncated");
+    }
+    for (size_t at = 0; at < file.size(); ++at)
+        for (int x = 1; x < 256; ++x) {
+            std::string bad = file;
+            bad[at] = char(uint8_t(bad[at]) ^ x);
+            try {
+                decodeVismap(bad, "corrupt");
+                ADD_FAILURE() << "corrupting byte " << at << " with ^" << x << " went unnoticed";
+            } catch (const VismapError&) {
+            }
+        }
+}
+
+TEST(VismapCoverageTest, CorruptionBehindAValidChecksumFailsCleanly) {
+    // Each byte changed and the CRC recomputed: a VismapError, or a map that is valid and
+    // re-encodes to the very same bytes (the encoding is canonical).
+    const std::string file = encodeVismap(sampleCoverageLocal(4));
+    int decoded = 0;
+    for (size_t at = 0; at + 4 < file.size(); ++at)
+        for (int x = 1; x < 256; ++x) {
+            std::string bad = file;
+            bad[at] = char(uint8_t(bad[at]) ^ x);
+            fixCrc(bad);
+            try {
+                Vismap back = decodeVismap(bad, "fuzz");
+                ++decoded;
+                ASSERT_EQ(back.coverage.size(), back.header.faceCount);
+                for (const auto& face : back.coverage)
+                    for (float c : face) ASSERT_TRUE(c >= 0 && c <= 1);
+                EXPECT_EQ(encodeVismap(back), bad);
+            } catch (const VismapError&) {
+            }
+        }
+    EXPECT_GT(decoded, 0);  // e.g. a coverage value's low mantissa bits
+}
+
+TEST(VismapCoverageTest, BadStreamsAreRejectedWithTheFaceAndFileOffset) {
+    const std::string file = encodeVismap(makeCoverageVismap(VismapFrameType::Global, 4, 4, 1));
+    const VismapFileInfo info = inspectVismap(file, "t");
+    const uint32_t half = floatBits(0.5f), quarter = floatBits(0.25f);
+    struct Case {
+        std::vector<uint8_t> stream;
+        std::string message;
+        size_t offsetInStream;
+    };
+    auto cut = [](std::vector<uint8_t> s, size_t n) {
+        s.resize(s.size() - n);
+        return s;
+    };
+    auto plus = [](std::vector<uint8_t> s, uint8_t b) {
+        s.push_back(b);
+        return s;
+    };
+    const std::vector<Case> cases = {
+        {coverageStream({{10, half}}), "ends after 10 of 16 texels", 5},
+        {coverageStream({{10, half}, {7, quarter}}), "run of 7 texels overflows", 5},
+        {coverageStream({{17, half}}), "run of 17 texels overflows", 0},
+        {coverageStream({{0, half}, {16, quarter}}), "zero-length run", 0},
+        {plus(coverageStream({{16, half}}), 0), "1 unexpected byte(s) after the last run", 5},
+        {cut(coverageStream({{16, half}}), 2), "inside the coverage value", 1},
+        {coverageStream({{8, half}, {8, half}}), "repeats the value", 5},
+        {coverageStream({{16, floatBits(1.5f)}}), "outside [0, 1]", 1},
+        {coverageStream({{16, floatBits(std::nextafter(1.0f, 2.0f))}}), "outside [0, 1]", 1},
+        {coverageStream({{4, half}, {12, floatBits(-0.25f)}}), "outside [0, 1]", 6},
+        {coverageStream({{16, 0x80000001u}}), "outside [0, 1]", 1},  // -denorm_min
+        {coverageStream({{16, 0x80000000u}}), "-0", 1},
+        {coverageStream({{16, 0x7FC00000u}}), "not finite", 1},
+        {coverageStream({{16, 0xFFC00001u}}), "not finite", 1},
+        {coverageStream({{16, 0x7F800000u}}), "not finite", 1},
+        {{0x90, 0x00, 0, 0, 0, 0}, "non-minimal", 0},
+        {{}, "ends after 0 of 16 texels", 0},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.message);
+        VismapError e = decodeError(withFaceStream(file, 3, c.stream), "cov.vismap");
+        expectContains(e, "face -Y");
+        expectContains(e, c.message);
+        EXPECT_EQ(e.offset(), info.faceOffsets[3] + c.offsetInStream) << e.what();
+        // inspectVismap reads no texels: the stream's damage is decodeVismap's to find.
+        EXPECT_NO_THROW(inspectVismap(withFaceStream(file, 3, c.stream), "cov.vismap"));
+    }
+    // And the same streams, made right, decode.
+    Vismap good = decodeVismap(
+        withFaceStream(file, 3, coverageStream({{4, half}, {12, floatBits(0.0f)}})), "ok");
+    EXPECT_EQ(good.coverageAt(3, 3, 0), 0.5f);
+    EXPECT_EQ(good.coverageAt(3, 0, 1), 0.0f);
+    EXPECT_EQ(good.at(3, 3, 0), 1);
+    EXPECT_EQ(good.at(3, 0, 1), 0);
+}
+
+TEST(VismapCoverageTest, ReaderRejectsNonzeroCoverageBelowTheHorizon) {
+    const std::string file = encodeVismap(makeCoverageVismap(VismapFrameType::Local, 4, 4, 1));
+    // +Y: rows j >= 2 are above; a tiny nonzero value in row 0 is refused.
+    const std::vector<uint8_t> stream = coverageStream(
+        {{1, floatBits(std::numeric_limits<float>::denorm_min())}, {7, 0}, {8, floatBits(1)}});
+    VismapError e = decodeError(withFaceStream(file, 2, stream));
+    expectContains(e, "face +Y");
+    expectContains(e, "texel (0, 0) lies below the horizon but is stored as coverage");
+    // Zero there is fine.
+    EXPECT_NO_THROW(
+        decodeVismap(withFaceStream(file, 2, coverageStream({{8, 0}, {8, floatBits(1)}})), "ok"));
+}
+
+TEST(VismapCoverageTest, HeaderChecksOfVersion2) {
+    const std::string coverage = encodeVismap(sampleCoverageLocal(4));
+    // A version-1 file claiming float coverage.
+    std::string v1 = encodeVismap(sampleLocal());
+    v1[kEncodingAt] = 2;
+    fixCrc(v1);
+    VismapError e = decodeError(v1);
+    expectContains(e, "texel encoding 2 (float coverage) needs format version 2");
+    EXPECT_EQ(e.offset(), kEncodingAt);
+    // A coverage file relabelled version 1.
+    std::string relabelled = coverage;
+    writeU32(relabelled, kVersionAt, 1);
+    fixCrc(relabelled);
+    expectContains(decodeError(relabelled), "needs format version 2");
+    // Coverage16 stays reserved in version 2.
+    std::string reserved = coverage;
+    reserved[kEncodingAt] = 1;
+    fixCrc(reserved);
+    expectContains(decodeError(reserved), "is reserved");
+    // Newer versions are refused before anything else, coverage or not.
+    std::string v3 = coverage;
+    writeU32(v3, kVersionAt, 3);
+    fixCrc(v3);
+    expectContains(decodeError(v3), "format version 3 is newer");
+    // The exact fractions: finite in [0, 1] or the canonical NaN.
+    auto withExact = [&](size_t at, uint64_t bits) {
+        std::string s = coverage;
+        writeU64(s, at, bits);
+        fixCrc(s);
+        return s;
+    };
+    for (size_t at : {kExactVisibleAt, kExactCosineAt}) {
+        SCOPED_TRACE(at);
+        for (uint64_t bad : {doubleBits(1.5), doubleBits(-0.5), doubleBits(2.0),
+                             uint64_t(0x7FF0000000000000ull), uint64_t(0xFFF0000000000000ull)}) {
+            VismapError x = decodeError(withExact(at, bad));
+            expectContains(x, "is neither NaN (not given) nor in [0, 1]");
+            EXPECT_EQ(x.offset(), at);
+        }
+        for (uint64_t nan : {uint64_t(0xFFF8000000000000ull), uint64_t(0x7FF8000000000001ull),
+                             uint64_t(0x7FF0000000000001ull)}) {
+            VismapError x = decodeError(withExact(at, nan));
+            expectContains(x, "NaN other than");
+            EXPECT_EQ(x.offset(), at);
+        }
+        EXPECT_TRUE(std::isnan(
+            at == kExactVisibleAt
+                ? decodeVismap(withExact(at, 0x7FF8000000000000ull), "n").header.exactVisible
+                : decodeVismap(withExact(at, 0x7FF8000000000000ull), "n")
+                      .header.exactCosineWeighted));
+        EXPECT_EQ(decodeVismap(withExact(at, doubleBits(1.0)), "one").faces.size(), 5u);
+    }
+    // A declared size too small for the version-2 header.
+    std::string small = coverage;
+    writeU64(small, kFileSizeAt, 130);
+    fixCrc(small);
+    expectContains(decodeError(small), "smaller than the smallest vismap file of version 2");
+    // Huge declared sizes are refused before allocation, as in version 1.
+    std::string huge = coverage;
+    writeU32(huge, kWidthAt, 16384);
+    writeU32(huge, kHeightAt, 16384);
+    fixCrc(huge);
+    expectContains(decodeError(huge), "truncated");
+    writeU32(huge, kWidthAt, 1u << 20);
+    writeU32(huge, kHeightAt, 1u << 20);
+    fixCrc(huge);
+    expectContains(decodeError(huge), "exceed the limit");
+}
+
+TEST(VismapCoverageTest, VisibleFractionsAreTheWeightedSumsOfTheCoverage) {
+    const int R = 8;
+    std::shared_ptr<const HemicubeWeights> w = sharedHemicubeWeights(R);
+    std::mt19937 rng(9);
+    // Local: by hand from the exact texel weights.
+    Vismap local = makeCoverageVismap(VismapFrameType::Local, R, R);
+    fillRandomCoverage(local, rng);
+    vismapClearBelowHorizon(local);
+    double solid = 0, cosine = 0;
+    for (int f = 0; f < 5; ++f)
+        for (int j = 0; j < R; ++j)
+            for (int i = 0; i < R; ++i) {
+                const double c = local.coverageAt(f, uint32_t(i), uint32_t(j));
+                solid += c * w->localSolidAngle(static_cast<CubeFace>(f), i, j);
+                cosine += c * w->cosineWeight(static_cast<CubeFace>(f), i, j);
+            }
+    VisibleFractions v = visibleFractions(local);
+    EXPECT_NEAR(v.visible, solid / (2 * M_PI), 1e-14);
+    EXPECT_NEAR(v.cosineWeighted, cosine, 1e-14);
+    EXPECT_GT(v.visible, 0.05);
+    EXPECT_LT(v.visible, 0.95);
+
+    // Global solid angle by hand; the cosine-weighted fraction by linearity: coverage 0.375 on
+    // a set of texels gives 0.375 times what the binary map of that set gives.
+    Vismap global = makeCoverageVismap(VismapFrameType::Global, R, R);
+    fillRandomCoverage(global, rng);
+    solid = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int j = 0; j < R; ++j)
+            for (int i = 0; i < R; ++i)
+                solid += global.coverageAt(f, uint32_t(i), uint32_t(j)) *
+                         w->solidAngle(static_cast<CubeFace>(f), i, j);
+    EXPECT_NEAR(visibleFractions(global).visible, solid / (4 * M_PI), 1e-14);
+    Vismap set = makeVismap(VismapFrameType::Global, R, R);
+    Vismap scaled = makeCoverageVismap(VismapFrameType::Global, R, R);
+    set.header.view = scaled.header.view = glm::normalize(glm::dvec3(0.3, -0.2, 0.9));
+    std::bernoulli_distribution in(0.4);
+    for (int f = 0; f < 6; ++f)
+        for (size_t k = 0; k < size_t(R * R); ++k)
+            if (in(rng)) {
+                set.faces[f][k] = 1;
+                scaled.coverage[f][k] = 0.375f;
+            }
+    const VisibleFractions vs = visibleFractions(set), vc = visibleFractions(scaled);
+    EXPECT_NEAR(vc.visible, 0.375 * vs.visible, 1e-15);
+    EXPECT_NEAR(vc.cosineWeighted, 0.375 * vs.cosineWeighted, 1e-15);
+    EXPECT_GT(vs.cosineWeighted, 0.1);
+
+    // A coverage map of 0s and 1s gives exactly the binary map's fractions.
+    for (VismapFrameType type :
+         {VismapFrameType::Local, VismapFrameType::Global, VismapFrameType::Image}) {
+        Vismap binary = type == VismapFrameType::Local ? sampleLocal(R) : makeVismap(type, R, R);
+        if (type != VismapFrameType::Local) fillRandom(binary, rng, 0.5);
+        Vismap asCoverage = makeCoverageVismap(type, R, R);
+        asCoverage.header.view = binary.header.view;
+        for (size_t f = 0; f < binary.faces.size(); ++f)
+            for (size_t k = 0; k < binary.faces[f].size(); ++k)
+                asCoverage.coverage[f][k] = binary.faces[f][k];
+        const VisibleFractions a = visibleFractions(binary), b = visibleFractions(asCoverage);
+        EXPECT_EQ(a.visible, b.visible);
+        EXPECT_EQ(a.cosineWeighted, b.cosineWeighted);
+    }
+
+    // Image (hemisphere parameterization): uniform coverage c gives c, exactly in both.
+    Vismap image = makeCoverageVismap(VismapFrameType::Image, 16, 8, 0.25f);
+    v = visibleFractions(image);
+    EXPECT_NEAR(v.visible, 0.25, 1e-15);
+    EXPECT_NEAR(v.cosineWeighted, 0.25, 1e-15);
+    // One row by hand: row y spans theta in [pi/2 y/H, pi/2 (y+1)/H].
+    Vismap row = makeCoverageVismap(VismapFrameType::Image, 16, 8, 0.0f);
+    for (uint32_t x = 0; x < 16; ++x) row.coverageAt(0, x, 3) = x < 4 ? 0.5f : 0.125f;
+    const double t0 = M_PI / 2 * 3 / 8, t1 = M_PI / 2 * 4 / 8, dphi = 2 * M_PI / 16;
+    const double sum = 4 * 0.5 + 12 * 0.125;
+    v = visibleFractions(row);
+    EXPECT_NEAR(v.visible, sum * (std::cos(t0) - std::cos(t1)) * dphi / (2 * M_PI), 1e-15);
+    EXPECT_NEAR(
+        v.cosineWeighted,
+        sum * 0.5 * (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0)) * dphi / M_PI,
+        1e-15);
+}
+
+TEST(VismapCoverageTest, FileHoldsFrameRespectsTheEncoding) {
+    TempDir dir;
+    Mat4 cameraToWorld(1.0);
+    cameraToWorld[3] = glm::dvec4(0.25, -1.5, 3.0, 1.0);
+    Vismap coverage = sampleCoverageLocal(4);
+    coverage.header.frameIndex = 5;
+    Vismap binary = sampleLocal(4);
+    binary.header.frameIndex = 5;
+    const std::string c = dir.file("c.vismap"), b = dir.file("b.vismap");
+    writeVismapFile(c, coverage);
+    writeVismapFile(b, binary);
+    const auto Local = VismapFrameType::Local;
+    EXPECT_TRUE(
+        vismapFileHoldsFrame(c, Local, 4, 4, 5, cameraToWorld, VismapTexelEncoding::CoverageFloat));
+    EXPECT_FALSE(vismapFileHoldsFrame(c, Local, 4, 4, 5, cameraToWorld));
+    EXPECT_FALSE(
+        vismapFileHoldsFrame(c, Local, 4, 4, 5, cameraToWorld, VismapTexelEncoding::BinaryRle));
+    EXPECT_TRUE(vismapFileHoldsFrame(b, Local, 4, 4, 5, cameraToWorld));
+    EXPECT_FALSE(
+        vismapFileHoldsFrame(b, Local, 4, 4, 5, cameraToWorld, VismapTexelEncoding::CoverageFloat));
+    // The other fields still count.
+    EXPECT_FALSE(
+        vismapFileHoldsFrame(c, Local, 4, 4, 6, cameraToWorld, VismapTexelEncoding::CoverageFloat));
+    EXPECT_FALSE(
+        vismapFileHoldsFrame(c, Local, 8, 8, 5, cameraToWorld, VismapTexelEncoding::CoverageFloat));
+    // A damaged coverage file holds nothing.
+    std::string bytes = encodeVismap(coverage);
+    bytes[bytes.size() / 2] ^= 1;
+    std::ofstream(dir.file("d.vismap"), std::ios::binary) << bytes;
+    EXPECT_FALSE(vismapFileHoldsFrame(dir.file("d.vismap"), Local, 4, 4, 5, cameraToWorld,
+                                      VismapTexelEncoding::CoverageFloat));
 }
 
 }  // namespace

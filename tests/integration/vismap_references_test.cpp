@@ -996,6 +996,155 @@ TEST(VismapFrames, RangeMatchesTheFullRun) {
     fs::remove_all(partDir);
 }
 
+// ---------------------------------------------------------------------------------------------
+// 7. The exact (beam-traced) integrator: the closed forms through the real plugin and files,
+// and, texel by texel, the point-sampled back ends against it.
+
+// exact_visibility with the fast integrators' setup (1x1 hemicube sampler, film_noop).
+std::string exactScene(const std::string& camera, int resolution, const std::string& preamble,
+                       const std::string& world) {
+    const std::string r = std::to_string(resolution);
+    return preamble + "Camera \"" + camera +
+           "\"\nFilm \"film_noop\"\n"
+           "Sampler \"hemicube_sampler\" \"integer xresolution\" 1 \"integer yresolution\" 1\n"
+           "SurfaceIntegrator \"exact_visibility\" \"string filename\" \"@OUT@\" "
+           "\"integer xresolution\" " +
+           r + " \"integer yresolution\" " + r + "\nWorldBegin\n" + world + "WorldEnd\n";
+}
+
+// The vismaps an integrator wrote itself into `dir` (they are not the film's, so not in the
+// job's list), in frame order.
+std::vector<std::string> integratorFiles(const std::string& dir) {
+    std::vector<std::pair<int64_t, std::string>> found;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir))
+        if (e.path().extension() == ".vismap")
+            found.emplace_back(readVismapFile(e.path().string()).header.frameIndex,
+                               e.path().string());
+    std::sort(found.begin(), found.end());
+    std::vector<std::string> files;
+    for (const auto& f : found) files.push_back(f.second);
+    return files;
+}
+
+// The closed forms, from the files: the exact fractions in the header to 1e-12 (quadrics, whose
+// outline is a 4096-gon of the true solid angle or area) or 1e-9 (the 2^16-unit low wall), and
+// the solid-angle fraction of the float coverage texels (vismap_stats) to 1e-6.
+TEST(VismapExact, ClosedFormsFromTheFiles) {
+    struct Case {
+        std::string name, world;
+        UnoccludedFraction want;
+        double tolerance;
+    };
+    std::vector<Case> cases;
+    for (double h : {0.5, 1.0, 2.0})
+        cases.push_back({"disk h " + shortNum(h),
+                         "AttributeBegin Translate 0 0 " + num(h) +
+                             " Shape \"disk\" \"float radius\" 1 AttributeEnd\n",
+                         reference::coaxialDisk(1, h), 1e-12});
+    for (double d : {1.0, 3.0})
+        cases.push_back({"sphere d " + shortNum(d),
+                         "AttributeBegin Translate 0 0 " + num(d) +
+                             " Shape \"sphere\" \"float radius\" 0.5 AttributeEnd\n",
+                         reference::sphereAbove(0.5, d), 1e-12});
+    const double L = 65536;
+    cases.push_back({"low wall",
+                     quadShape(Vec3(1, -L, -0.75), Vec3(1, L, -0.75), Vec3(1, L, 0.75),
+                               Vec3(1, -L, 0.75)),
+                     reference::lowWall(1, 0.75), 1e-9});
+    for (int R : {2, 10, 64}) {
+        for (const Case& c : cases) {
+            SCOPED_TRACE(c.name + " R " + std::to_string(R));
+            std::string dir = freshDirectory("exact_" + c.name);
+            Rendered r = renderScene(
+                exactScene("hemicube_camera", R,
+                           lookAt(Vec3(0.0), Vec3(0, 0, 1), Vec3(std::cos(0.4), std::sin(0.4), 0)),
+                           c.world),
+                dir);
+            EXPECT_TRUE(r.warnings.empty()) << joined(r.warnings);
+            const std::vector<std::string> files = integratorFiles(dir);
+            ASSERT_EQ(files.size(), 1u);
+            const Vismap map = readVismapFile(files[0]);
+            EXPECT_EQ(map.header.texelEncoding, VismapTexelEncoding::CoverageFloat);
+            EXPECT_NEAR(map.header.exactCosineWeighted, c.want.cosineWeighted, c.tolerance);
+            EXPECT_NEAR(map.header.exactVisible, c.want.unweighted, c.tolerance);
+            const VisibleFractions fromTexels = visibleFractions(map);
+            EXPECT_NEAR(fromTexels.visible, c.want.unweighted, 1e-6);
+            // The texels hold fractions of solid angle: the cosine-weighted fraction summed
+            // from them carries the cosine's variation within each texel, and only the
+            // header's is exact.
+            EXPECT_NEAR(fromTexels.cosineWeighted, c.want.cosineWeighted, 4.0 / (R * R));
+            fs::remove_all(dir);
+        }
+    }
+}
+
+class VismapExactCrossCheck : public VismapAccelerated {};
+
+// Every texel the exact map finds wholly visible (or wholly covered) is visible (blocked) in the
+// point-sampled map, and the point-sampled fractions lie within the weight of the exact map's
+// partly covered texels (the boundary-texel bound, now computed from the exact map itself).
+// The clutter of the invariance tests, seen from three frames, local and global.
+TEST_P(VismapExactCrossCheck, PointSampledMapsLieWithinTheBoundaryBound) {
+    const std::vector<Vec3> positions = {{0, 0, 0}, {0.25, -0.5, 0.5}, {-0.2, 0.1, -0.3}};
+    const std::vector<Vec3> views = {{0, 0, 1}, {0.3, 0.2, 0.9}, {-1, 0.5, 0.25}};
+    const std::vector<Vec3> ups = {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}};
+    const std::string preamble = sequenceRenderer(positions, views, ups);
+    for (const char* camera : {"hemicube_camera", "hemicube_camera_global"}) {
+        for (int R : {16, 48}) {
+            SCOPED_TRACE(std::string(camera) + " R " + std::to_string(R));
+            std::string dirExact = freshDirectory("exact_cross"), dirPoint = freshDirectory("point");
+            renderScene(exactScene(camera, R, preamble, clutter(1)), dirExact);
+            Rendered point =
+                renderScene(hemicubeScene(accel(), camera, R, preamble, clutter(1)), dirPoint);
+            const std::vector<std::string> exactFiles = integratorFiles(dirExact);
+            ASSERT_EQ(exactFiles.size(), positions.size());
+            ASSERT_EQ(point.files.size(), positions.size());
+            for (size_t k = 0; k < positions.size(); ++k) {
+                const Vismap e = readVismapFile(exactFiles[k]);
+                const Vismap p = readVismapFile(point.files[k]);
+                ASSERT_EQ(e.faces.size(), p.faces.size());
+                const bool local = e.header.frameType == VismapFrameType::Local;
+                std::shared_ptr<const HemicubeWeights> w = sharedHemicubeWeights(R);
+                int64_t decided = 0, wrong = 0, partial = 0;
+                double solidBound = 0;
+                for (size_t f = 0; f < e.faces.size(); ++f) {
+                    const CubeFace face = *cubeFaceFromIndex(static_cast<int>(f));
+                    for (int j = 0; j < R; ++j)
+                        for (int i = 0; i < R; ++i) {
+                            if (local && !aboveHorizon(face, i, j, R)) continue;
+                            const double v = e.coverage[f][texelIndex(i, j, R)];
+                            const int sampled = p.faces[f][texelIndex(i, j, R)];
+                            if (v >= 1 - 1e-9 || v <= 1e-9) {
+                                ++decided;
+                                wrong += sampled != (v >= 0.5 ? 1 : 0);
+                            } else {
+                                ++partial;
+                                solidBound += w->solidAngle(face, i, j);
+                            }
+                        }
+                }
+                std::printf("[ exact    ] %-10s %-22s R=%-3d frame %zu: %lld decided texels, "
+                            "%lld differ; %lld partly covered\n",
+                            accel().c_str(), camera, R, k, static_cast<long long>(decided),
+                            static_cast<long long>(wrong), static_cast<long long>(partial));
+                // Rays decide every such texel; rasterization may misplace a handful next to
+                // the sphere, which it draws from its tessellation.
+                if (accel() == "gl")
+                    EXPECT_LE(wrong, decided / 500) << "frame " << k;
+                else
+                    EXPECT_EQ(wrong, 0) << "frame " << k << ": " << wrong << " of " << decided;
+                EXPECT_GT(partial, 0);
+                const double sphere = local ? 2 * kPi : 4 * kPi;
+                EXPECT_LE(std::abs(visibleFractions(p).visible - e.header.exactVisible),
+                          solidBound / sphere + kSumSlack)
+                    << "frame " << k;
+            }
+            fs::remove_all(dirExact);
+            fs::remove_all(dirPoint);
+        }
+    }
+}
+
 std::string acceleratorName(const ::testing::TestParamInfo<const char*>& info) {
     return info.param;
 }
@@ -1007,6 +1156,8 @@ INSTANTIATE_TEST_SUITE_P(Vismap, VismapAsymmetric, ::testing::Values("embree", "
                          acceleratorName);
 INSTANTIATE_TEST_SUITE_P(Vismap, VismapInvariance, ::testing::Values("embree", "objectlist"),
                          acceleratorName);
+INSTANTIATE_TEST_SUITE_P(Vismap, VismapExactCrossCheck,
+                         ::testing::Values("embree", "objectlist", "gl"), acceleratorName);
 INSTANTIATE_TEST_SUITE_P(Vismap, VismapHemisphere, ::testing::Values("embree", "objectlist"),
                          acceleratorName);
 

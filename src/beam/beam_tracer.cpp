@@ -1,0 +1,360 @@
+#include "beam/beam_tracer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <polyclipping/clipper.hpp>
+
+#include "beam/polygon.h"
+#include "core/parallel.h"
+
+namespace pbrt::beam {
+
+namespace {
+
+constexpr double kTwoPi = 2 * M_PI;
+
+// Triangles whose plane passes this close to the eye (relative to their size and distance) are
+// seen edge-on: they cover no solid angle, and projecting them would divide by nearly zero.
+// The triangles around a mesh vertex, which contain the eye exactly, are among them.
+constexpr double kEdgeOnTolerance = 1e-12;
+
+// A region whose union area is within this fraction of its own is wholly covered.
+constexpr double kFullTolerance = 1e-12;
+
+std::string describe(const Quadric& q) {
+    std::string where = q.origin.location.valid()
+                            ? q.origin.location.path() + ":" + std::to_string(q.origin.location.line)
+                            : std::string("a shape");
+    return where + ": '" + q.origin.type + "'";
+}
+
+// The uniform scale of a similarity (rotation, uniform scale, translation); 0 otherwise.
+double similarityScale(const Mat4& m) {
+    const glm::dmat3 a(m);
+    const glm::dmat3 g = glm::transpose(a) * a;
+    const double s2 = (g[0][0] + g[1][1] + g[2][2]) / 3;
+    if (!(s2 > 0)) return 0;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(g[c][r] - (r == c ? s2 : 0.0)) > 1e-9 * s2) return 0;
+    return std::sqrt(s2);
+}
+
+// Solid angle of the regular spherical n-gon whose vertices lie at angle beta from its centre.
+double regularPolygonSolidAngle(double beta, int n) {
+    const double phi = kTwoPi / n;
+    const Vec3 a(0, 0, 1);
+    const Vec3 b(std::sin(beta), 0, std::cos(beta));
+    const Vec3 c(std::sin(beta) * std::cos(phi), std::sin(beta) * std::sin(phi), std::cos(beta));
+    const double triple = glm::dot(a, glm::cross(b, c));
+    const double denominator = 1 + glm::dot(a, b) + glm::dot(a, c) + glm::dot(b, c);
+    return n * 2 * std::atan2(triple, denominator);
+}
+
+struct FaceWork {
+    std::vector<uint32_t> candidates;
+    ClipperLib::Paths paths;
+    std::vector<Vec3> clipA, clipB;
+};
+
+}  // namespace
+
+std::vector<Vec3> sphereOutline(const Vec3& centre, double radius, const Vec3& eye, int segments) {
+    const Vec3 toCentre = centre - eye;
+    const double d = glm::length(toCentre);
+    if (!(d > radius) || segments < 3) return {};
+    const double q = radius / d;
+    const double cosAlpha = std::sqrt((1 - q) * (1 + q));
+    const double target = kTwoPi * q * q / (1 + cosAlpha);  // 2 pi (1 - cos alpha), stably
+    const double alpha = std::asin(q);
+    // Between the inscribed n-gon (vertices on the cone) and the circumscribed one.
+    double lo = alpha, hi = std::atan(std::tan(alpha) / std::cos(M_PI / segments));
+    if (!(hi < M_PI / 2 - 1e-9)) return {};
+    for (int k = 0; k < 200 && lo < hi; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        if (mid <= lo || mid >= hi) break;
+        (regularPolygonSolidAngle(mid, segments) < target ? lo : hi) = mid;
+    }
+    const double spread = std::tan(0.5 * (lo + hi));
+    const Vec3 axis = toCentre / d;
+    Vec3 u, v;
+    orthonormalBasis(axis, &u, &v);
+    std::vector<Vec3> outline(static_cast<size_t>(segments));
+    for (int k = 0; k < segments; ++k) {
+        const double phi = kTwoPi * k / segments;
+        outline[k] = axis + spread * (std::cos(phi) * u + std::sin(phi) * v);
+    }
+    return outline;
+}
+
+std::vector<glm::vec3> BeamTracer::gatherTriangles(const Geometry& geometry,
+                                                   const BeamOptions& options,
+                                                   std::vector<std::string>* approximations) {
+    (void)options;
+    std::vector<bool> exact(geometry.quadrics.size(), false);
+    for (size_t k = 0; k < geometry.quadrics.size(); ++k) {
+        const Quadric& q = geometry.quadrics[k];
+        const bool full = q.phiMax >= kTwoPi * (1 - 1e-12);
+        const bool whole = q.kind == Quadric::Kind::Sphere
+                               ? full && q.zMin <= -q.radius && q.zMax >= q.radius
+                               : full && q.innerRadius <= 0;
+        const double scale = similarityScale(q.objectToWorld);
+        exact[k] = whole && scale > 0 && q.radius > 0;
+        if (!exact[k] && approximations)
+            approximations->push_back(
+                describe(q) +
+                (scale > 0 ? " is partial (zmin, zmax, phimax or innerradius)"
+                           : " is scaled unevenly") +
+                ": exact_visibility uses its tessellation, so its outline is a polygon's");
+    }
+    std::vector<glm::vec3> triangles;
+    for (const TriangleMesh& mesh : geometry.meshes) {
+        if (mesh.analytic >= 0 && static_cast<size_t>(mesh.analytic) < exact.size() &&
+            exact[mesh.analytic])
+            continue;
+        triangles.reserve(triangles.size() + mesh.indices.size());
+        for (uint32_t index : mesh.indices) triangles.push_back(mesh.positions[index]);
+    }
+    return triangles;
+}
+
+BeamTracer::BeamTracer(const Geometry& geometry, const BeamOptions& options)
+    : quadricSegments_(options.quadricSegments) {
+    if (quadricSegments_ < 3) throw std::invalid_argument("quadric segments must be at least 3");
+    triangles_ = gatherTriangles(geometry, options, &approximations_);
+    bvh_ = TriangleBvh(triangles_);
+    const int n = quadricSegments_;
+    // A regular n-gon of this circumradius has the disk's area.
+    const double diskScale = std::sqrt((kTwoPi / n) / std::sin(kTwoPi / n));
+    for (const Quadric& q : geometry.quadrics) {
+        const bool full = q.phiMax >= kTwoPi * (1 - 1e-12);
+        const double scale = similarityScale(q.objectToWorld);
+        if (!(scale > 0) || !(q.radius > 0) || !full) continue;
+        if (q.kind == Quadric::Kind::Sphere) {
+            if (q.zMin <= -q.radius && q.zMax >= q.radius)
+                spheres_.push_back({transformPoint(q.objectToWorld, Vec3(0.0)), q.radius * scale});
+        } else if (q.innerRadius <= 0) {
+            std::vector<Vec3> outline(static_cast<size_t>(n));
+            for (int k = 0; k < n; ++k) {
+                const double phi = kTwoPi * k / n;
+                const double r = q.radius * diskScale;
+                outline[k] = transformPoint(q.objectToWorld,
+                                            Vec3(r * std::cos(phi), r * std::sin(phi), q.height));
+            }
+            polygons_.push_back(std::move(outline));
+        }
+    }
+}
+
+ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
+                                const Vec3& view) const {
+    const int R = resolution;
+    std::string problem = validateHemicubeResolution(R);
+    if (!problem.empty()) throw std::invalid_argument(problem);
+    std::shared_ptr<const HemicubeWeights> weights = sharedHemicubeWeights(R);
+    ExactHemicube out;
+    out.resolution = R;
+    out.global = !frame.local;
+    const int faceCount = frame.local ? kLocalFaceCount : kCubeFaceCount;
+    out.visible.assign(faceCount, std::vector<double>(static_cast<size_t>(R) * R, 0.0));
+    const Vec3 eye = frame.origin;
+
+    // Inside a sphere nothing is visible.
+    for (const Sphere& s : spheres_)
+        if (glm::length(s.centre - eye) <= s.radius) {
+            out.visibleFraction = out.cosineWeightedVisible = 0;
+            return out;
+        }
+    // Outlines relative to the eye: the disks' and, from here, the spheres'.
+    std::vector<std::vector<Vec3>> outlines;
+    for (const std::vector<Vec3>& polygon : polygons_) {
+        std::vector<Vec3> relative(polygon.size());
+        for (size_t k = 0; k < polygon.size(); ++k) relative[k] = polygon[k] - eye;
+        outlines.push_back(std::move(relative));
+    }
+    for (const Sphere& s : spheres_) {
+        std::vector<Vec3> outline = sphereOutline(s.centre, s.radius, eye, quadricSegments_);
+        if (outline.empty())
+            throw std::runtime_error(
+                "exact_visibility: a vertex lies within 1e-9 of a sphere's surface, where its "
+                "outline is no polygon");
+        outlines.push_back(std::move(outline));
+    }
+
+    const Vec3 axisInFrame = frame.local ? Vec3(0, 0, 1) : frame.toFrame(glm::normalize(view));
+    // Integer coordinates: texel units times 2^bits, at most 2^61 (Clipper takes 2^62 - 1).
+    int bits = 61;
+    while ((int64_t(1) << (61 - bits)) < R) --bits;
+    const double toInteger = std::ldexp(1.0, bits), toTexel = std::ldexp(1.0, -bits);
+
+    std::vector<double> blockedSolid(faceCount, 0), blockedCosine(faceCount, 0);
+    std::vector<int64_t> candidates(faceCount, 0), polygons(faceCount, 0), unionVertices(faceCount, 0),
+        partial(faceCount, 0);
+
+    parallelFor(faceCount, [&](int64_t f) {
+        const CubeFace face = *cubeFaceFromIndex(static_cast<int>(f));
+        const CubeFaceBasis basis = cubeFaceBasis(face);
+        const Vec3 forward = frame.toWorld(basis.forward), sAxis = frame.toWorld(basis.sAxis),
+                   tAxis = frame.toWorld(basis.tAxis);
+        Vec3 planes[5] = {forward - sAxis, forward + sAxis, forward - tAxis, forward + tAxis,
+                          frame.z};
+        const int planeCount = frame.local && face != CubeFace::PosZ ? 5 : 4;
+        const TexelRange range = frame.local ? localTexelRange(face, R) : fullTexelRange(R);
+        std::vector<double>& visible = out.visible[f];
+        for (int j = range.j0; j < range.j1; ++j)
+            for (int i = range.i0; i < range.i1; ++i) visible[texelIndex(i, j, R)] = 1;
+
+        FaceWork work;
+        bvh_.query(eye, planes, planeCount, work.candidates);
+        candidates[f] = static_cast<int64_t>(work.candidates.size());
+        const double half = 0.5 * R;
+        auto addPolygon = [&](const std::vector<Vec3>& polygon) {
+            work.clipA = polygon;
+            for (int p = 0; p < 4; ++p) {
+                clipPlane3(work.clipA, planes[p], work.clipB);
+                work.clipA.swap(work.clipB);
+                if (work.clipA.empty()) return;
+            }
+            Polygon2 projected;
+            projected.reserve(work.clipA.size());
+            for (const Vec3& p : work.clipA) {
+                const double w = glm::dot(forward, p);
+                if (!(w > 0)) return;
+                projected.push_back({(glm::dot(sAxis, p) / w + 1) * half,
+                                     (glm::dot(tAxis, p) / w + 1) * half});
+            }
+            projected = clipRect(projected, range.i0, range.j0, range.i1, range.j1);
+            const double area = signedArea(projected);
+            if (!(area != 0)) return;
+            if (area < 0) std::reverse(projected.begin(), projected.end());
+            ClipperLib::Path path;
+            path.reserve(projected.size());
+            for (const Point2& p : projected)
+                path.emplace_back(static_cast<ClipperLib::cInt>(std::llround(p.x * toInteger)),
+                                  static_cast<ClipperLib::cInt>(std::llround(p.y * toInteger)));
+            work.paths.push_back(std::move(path));
+        };
+        for (uint32_t t : work.candidates) {
+            const Vec3 a = Vec3(triangles_[3 * t]) - eye, b = Vec3(triangles_[3 * t + 1]) - eye,
+                       c = Vec3(triangles_[3 * t + 2]) - eye;
+            const Vec3 normal = glm::cross(b - a, c - a);
+            const double length = glm::length(normal);
+            const double reach = std::max({glm::length(a), glm::length(b), glm::length(c)});
+            if (!(length > 0) ||
+                std::abs(glm::dot(normal, a)) <= kEdgeOnTolerance * length * reach)
+                continue;
+            addPolygon({a, b, c});
+        }
+        for (const std::vector<Vec3>& outline : outlines) addPolygon(outline);
+        polygons[f] = static_cast<int64_t>(work.paths.size());
+        if (work.paths.empty()) return;
+
+        ClipperLib::Paths united;
+        {
+            ClipperLib::Clipper clipper;
+            clipper.AddPaths(work.paths, ClipperLib::ptSubject, true);
+            clipper.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero,
+                            ClipperLib::pftNonZero);
+        }
+        work.paths.clear();
+        std::vector<Polygon2> contours;
+        contours.reserve(united.size());
+        for (const ClipperLib::Path& path : united) {
+            Polygon2 contour;
+            contour.reserve(path.size());
+            for (const ClipperLib::IntPoint& p : path)
+                contour.push_back({static_cast<double>(p.X) * toTexel,
+                                   static_cast<double>(p.Y) * toTexel});
+            unionVertices[f] += static_cast<int64_t>(contour.size());
+            contours.push_back(std::move(contour));
+        }
+
+        // Totals, from the contours in face coordinates.
+        const double toFace = 2.0 / R;
+        auto faceCoordinates = [&](const Polygon2& texels) {
+            Polygon2 p(texels.size());
+            for (size_t k = 0; k < texels.size(); ++k)
+                p[k] = {texels[k].x * toFace - 1, texels[k].y * toFace - 1};
+            return p;
+        };
+        const Vec3 axis(glm::dot(basis.sAxis, axisInFrame), glm::dot(basis.tAxis, axisInFrame),
+                        glm::dot(basis.forward, axisInFrame));
+        Polygon2 clipped;
+        for (const Polygon2& contour : contours) {
+            const Polygon2 p = faceCoordinates(contour);
+            blockedSolid[f] += signedSolidAngle(p);
+            if (frame.local) {
+                blockedCosine[f] += signedProjectedSolidAngle(p, axis);
+            } else {
+                clipHalfPlane(p, axis.x, axis.y, axis.z, clipped);
+                blockedCosine[f] += signedProjectedSolidAngle(clipped, axis);
+            }
+        }
+
+        // Texels: halve the region along its longer side until one texel is left.
+        struct Region {
+            std::vector<Polygon2> pieces;
+            int i0, i1, j0, j1;
+        };
+        std::vector<Region> stack;
+        stack.push_back({std::move(contours), range.i0, range.i1, range.j0, range.j1});
+        while (!stack.empty()) {
+            Region region = std::move(stack.back());
+            stack.pop_back();
+            double area = 0;
+            for (const Polygon2& p : region.pieces) area += signedArea(p);
+            const double full = double(region.i1 - region.i0) * (region.j1 - region.j0);
+            if (!(area > 0)) continue;
+            if (area >= full * (1 - kFullTolerance)) {
+                for (int j = region.j0; j < region.j1; ++j)
+                    for (int i = region.i0; i < region.i1; ++i) visible[texelIndex(i, j, R)] = 0;
+                continue;
+            }
+            if (region.i1 - region.i0 == 1 && region.j1 - region.j0 == 1) {
+                double solid = 0;
+                for (const Polygon2& p : region.pieces) solid += signedSolidAngle(faceCoordinates(p));
+                const double covered =
+                    std::clamp(solid / weights->solidAngle(face, region.i0, region.j0), 0.0, 1.0);
+                visible[texelIndex(region.i0, region.j0, R)] = 1 - covered;
+                partial[f] += covered > 0 && covered < 1;
+                continue;
+            }
+            const bool alongX = region.i1 - region.i0 >= region.j1 - region.j0;
+            const int middle =
+                alongX ? (region.i0 + region.i1) / 2 : (region.j0 + region.j1) / 2;
+            Region lower{{}, region.i0, alongX ? middle : region.i1, region.j0,
+                         alongX ? region.j1 : middle};
+            Region upper{{}, alongX ? middle : region.i0, region.i1, alongX ? region.j0 : middle,
+                         region.j1};
+            Polygon2 below, above;
+            for (const Polygon2& p : region.pieces) {
+                splitAxis(p, alongX ? 0 : 1, middle, below, above);
+                if (!below.empty()) lower.pieces.push_back(below);
+                if (!above.empty()) upper.pieces.push_back(above);
+            }
+            region.pieces.clear();
+            stack.push_back(std::move(lower));
+            stack.push_back(std::move(upper));
+        }
+    });
+
+    double solid = 0, cosine = 0;
+    for (int f = 0; f < faceCount; ++f) {
+        solid += blockedSolid[f];
+        cosine += blockedCosine[f];
+        out.candidates += candidates[f];
+        out.polygons += polygons[f];
+        out.unionVertices += unionVertices[f];
+        out.partialTexels += partial[f];
+    }
+    const double sphere = frame.local ? kTwoPi : 2 * kTwoPi;
+    out.visibleFraction = std::clamp(1 - solid / sphere, 0.0, 1.0);
+    out.cosineWeightedVisible = std::clamp(1 - cosine / M_PI, 0.0, 1.0);
+    return out;
+}
+
+}  // namespace pbrt::beam

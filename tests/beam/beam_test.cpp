@@ -1,0 +1,330 @@
+// The exact (beam-traced) hemicube of src/beam, checked by independent means: the core's exact
+// texel weights, Lambert's formula and the solid angle of the occluder computed in 3D without
+// any cube face, closed forms (references.h), and invariances.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "beam/beam_tracer.h"
+#include "beam/polygon.h"
+#include "core/hemicube.h"
+#include "core/references.h"
+
+namespace pbrt::beam {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Polygon2 rect(double x0, double y0, double x1, double y1) {
+    return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+// Independent references in 3D, from the eye at the origin: the solid angle of a planar polygon
+// (a fan of Van Oosterom-Strackee triangles on the 3D points) and Lambert's formula for its
+// cosine integral about `axis`, both on the occluder itself rather than any projection.
+double solidAngle3(const std::vector<Vec3>& p) {
+    double sum = 0;
+    for (size_t k = 1; k + 1 < p.size(); ++k) {
+        const Vec3 &a = p[0], &b = p[k], &c = p[k + 1];
+        const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+        sum += 2 * std::atan2(glm::dot(a, glm::cross(b, c)),
+                              la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb +
+                                  glm::dot(b, c) * la);
+    }
+    return std::abs(sum);
+}
+double lambert3(const std::vector<Vec3>& p, const Vec3& axis) {
+    double sum = 0;
+    for (size_t k = 0; k < p.size(); ++k) {
+        const Vec3 a = glm::normalize(p[k]), b = glm::normalize(p[(k + 1) % p.size()]);
+        const Vec3 n = glm::cross(a, b);
+        sum += std::atan2(glm::length(n), glm::dot(a, b)) * glm::dot(axis, glm::normalize(n));
+    }
+    return std::abs(0.5 * sum);
+}
+
+TriangleMesh meshOf(const std::vector<Vec3>& points, const std::vector<uint32_t>& indices) {
+    TriangleMesh m;
+    for (const Vec3& p : points) m.positions.emplace_back(p);
+    m.indices = indices;
+    m.sourceVertexCount = points.size();
+    return m;
+}
+
+HemicubeFrame localFrame(const Vec3& origin, double spin) {
+    HemicubeFrame f = *HemicubeFrame::fromView(origin, Vec3(0, 0, 1),
+                                               Vec3(std::cos(spin), std::sin(spin), 0));
+    return f;
+}
+
+double sumOfTexels(const ExactHemicube& h, bool cosine) {
+    const int R = h.resolution;
+    const std::shared_ptr<const HemicubeWeights> held = sharedHemicubeWeights(R);
+    const HemicubeWeights& w = *held;
+    double sum = 0;
+    for (size_t f = 0; f < h.visible.size(); ++f) {
+        const CubeFace face = *cubeFaceFromIndex(static_cast<int>(f));
+        for (int j = 0; j < R; ++j)
+            for (int i = 0; i < R; ++i) {
+                const double v = h.visible[f][texelIndex(i, j, R)];
+                sum += v * (cosine ? w.cosineWeight(face, i, j)
+                                   : (h.global ? w.solidAngle(face, i, j)
+                                               : w.localSolidAngle(face, i, j)));
+            }
+    }
+    return cosine ? sum : sum / (h.global ? 4 * kPi : 2 * kPi);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Polygon integrals against the core's exact texel weights.
+
+TEST(BeamPolygon, SolidAngleOfRectanglesMatchesTheCore) {
+    const double cases[][4] = {{-1, -1, 1, 1}, {0.25, -0.5, 0.75, 0.125}, {-1, -1, -0.99, -0.98}};
+    for (const auto& c : cases) {
+        const double want = planeRectSolidAngle(c[0], c[1], c[2], c[3]);
+        EXPECT_NEAR(signedSolidAngle(rect(c[0], c[1], c[2], c[3])), want, 1e-15 * (1 + want));
+        Polygon2 reversed = rect(c[0], c[1], c[2], c[3]);
+        std::reverse(reversed.begin(), reversed.end());
+        EXPECT_NEAR(signedSolidAngle(reversed), -want, 1e-15 * (1 + want));
+    }
+    EXPECT_NEAR(signedSolidAngle(rect(-1, -1, 1, 1)), 4 * kPi / 6, 1e-15);
+}
+
+TEST(BeamPolygon, LambertMatchesTheCoreCosineIntegrals) {
+    // About the face's own axis (the +Z face of a local frame).
+    EXPECT_NEAR(signedProjectedSolidAngle(rect(-0.3, 0.1, 0.6, 0.9), Vec3(0, 0, 1)),
+                planeRectCosineIntegral(-0.3, 0.1, 0.6, 0.9), 1e-15);
+    // About an axis in the face plane (a side face): u along x.
+    EXPECT_NEAR(signedProjectedSolidAngle(rect(0.2, -0.4, 0.7, 0.5), Vec3(1, 0, 0)),
+                sidePlaneRectCosineIntegral(0.2, -0.4, 0.7, 0.5), 1e-15);
+    // Hemicube: the five local faces' cosine integrals add up to pi.
+    double sum = 0;
+    for (int f = 0; f < kLocalFaceCount; ++f) {
+        const CubeFaceBasis b = cubeFaceBasis(*cubeFaceFromIndex(f));
+        const Vec3 axis(b.sAxis.z, b.tAxis.z, b.forward.z);
+        Polygon2 upper = rect(-1, -1, 1, 1);
+        Polygon2 clipped;
+        clipHalfPlane(upper, axis.x, axis.y, axis.z, clipped);
+        sum += signedProjectedSolidAngle(clipped, axis);
+    }
+    EXPECT_NEAR(sum, kPi, 1e-14);
+}
+
+TEST(BeamPolygon, SplittingKeepsEveryIntegral) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int trial = 0; trial < 50; ++trial) {
+        Polygon2 p;  // a random star-shaped polygon (non-convex)
+        const int n = 5 + trial % 9;
+        for (int k = 0; k < n; ++k) {
+            const double a = 2 * kPi * k / n, r = 0.2 + 0.7 * (u(rng) + 1) / 2;
+            p.push_back({0.1 + r * std::cos(a), -0.05 + r * std::sin(a)});
+        }
+        const double at = 0.6 * u(rng);
+        Polygon2 below, above;
+        splitAxis(p, trial % 2, at, below, above);
+        EXPECT_NEAR(signedArea(below) + signedArea(above), signedArea(p), 1e-15);
+        EXPECT_NEAR(signedSolidAngle(below) + signedSolidAngle(above), signedSolidAngle(p),
+                    1e-15);
+        const Vec3 axis = glm::normalize(Vec3(u(rng), u(rng), 2));
+        EXPECT_NEAR(signedProjectedSolidAngle(below, axis) + signedProjectedSolidAngle(above, axis),
+                    signedProjectedSolidAngle(p, axis), 1e-15);
+        for (const Point2& q : below) EXPECT_LE((trial % 2 ? q.y : q.x), at);
+        for (const Point2& q : above) EXPECT_GE((trial % 2 ? q.y : q.x), at);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Whole hemicubes.
+
+// A quadrilateral occluder straddling several faces (and the horizon), at every resolution: the
+// frame's totals equal the occluder's own solid angle and Lambert's formula computed in 3D,
+// and summed over the texels the per-texel coverage gives the same.
+TEST(BeamTracer, CoverageOfAPolygonSumsToLambert) {
+    // A planar trapezoid from z = -0.5 to z = 2; above the horizon it is a, b, c, d.
+    // Dyadic coordinates: the mesh's float positions hold them exactly.
+    const Vec3 a(0.375, -1.25, 0), b(1.75, 0.25, 0), d(-0.625, -0.25, 2);
+    const Vec3 c = d + 0.75 * (b - a);
+    const Vec3 a2 = a + (a - d) * 0.25, b2 = b + (b - c) * 0.25;  // z = -0.5, on the same lines
+    const std::vector<Vec3> above = {a, b, c, d};
+    Geometry g;
+    g.meshes.push_back(meshOf({a2, b2, c, d}, {0, 1, 2, 0, 2, 3}));
+    BeamTracer tracer(g, {});
+    const double wantSolid = solidAngle3(above), wantCosine = lambert3(above, Vec3(0, 0, 1));
+    for (int R : {2, 4, 6, 16, 50, 128}) {
+        for (double spin : {0.0, 0.3, 1.1}) {
+            ExactHemicube h = tracer.trace(localFrame(Vec3(0.0), spin), R, Vec3(0, 0, 1));
+            EXPECT_NEAR(h.visibleFraction, 1 - wantSolid / (2 * kPi), 1e-13) << R;
+            EXPECT_NEAR(h.cosineWeightedVisible, 1 - wantCosine / kPi, 1e-13) << R;
+            EXPECT_NEAR(sumOfTexels(h, false), 1 - wantSolid / (2 * kPi), 1e-12) << R;
+            EXPECT_GT(h.partialTexels, 0);
+        }
+    }
+}
+
+TEST(BeamTracer, OverlapsCountOnce) {
+    // Two identical squares, one shifted: the union, not the sum.
+    const double h = 1;
+    Geometry g;
+    g.meshes.push_back(meshOf({{-0.5, -0.5, h}, {0.5, -0.5, h}, {0.5, 0.5, h}, {-0.5, 0.5, h}},
+                              {0, 1, 2, 0, 2, 3, 0, 2, 1}));  // a two-sided copy of a triangle
+    g.meshes.push_back(meshOf({{0, -0.5, 2 * h}, {1, -0.5, 2 * h}, {1, 0.5, 2 * h}, {0, 0.5, 2 * h}},
+                              {0, 1, 2, 0, 2, 3}));
+    BeamTracer tracer(g, {});
+    // The union, seen from the origin: the near square plus the part of the far one (which
+    // projects to x in [0, 0.5], y in [-0.25, 0.25] at h) outside it: nothing. So just the near.
+    const std::vector<Vec3> near = {{-0.5, -0.5, h}, {0.5, -0.5, h}, {0.5, 0.5, h}, {-0.5, 0.5, h}};
+    ExactHemicube e = tracer.trace(localFrame(Vec3(0.0), 0.2), 32, Vec3(0, 0, 1));
+    EXPECT_NEAR(e.visibleFraction, 1 - solidAngle3(near) / (2 * kPi), 1e-13);
+    EXPECT_NEAR(e.cosineWeightedVisible, 1 - lambert3(near, Vec3(0, 0, 1)) / kPi, 1e-13);
+}
+
+TEST(BeamTracer, TexelsWhollyInsideOrOutsideAreExact) {
+    // An axis-aligned square on the +Z face covering texels exactly: R = 8, the square spans
+    // face coordinates [-0.5, 0.5]^2 at height 1: texels 2..5 are covered exactly, others not.
+    Geometry g;
+    g.meshes.push_back(meshOf({{-0.5, -0.5, 1}, {0.5, -0.5, 1}, {0.5, 0.5, 1}, {-0.5, 0.5, 1}},
+                              {0, 1, 2, 0, 2, 3}));
+    BeamTracer tracer(g, {});
+    HemicubeFrame frame = *HemicubeFrame::fromView(Vec3(0.0), Vec3(0, 0, 1), Vec3(0, 1, 0));
+    ExactHemicube h = tracer.trace(frame, 8, Vec3(0, 0, 1));
+    const int top = cubeFaceIndex(CubeFace::PosZ);
+    for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 8; ++i) {
+            const bool inside = i >= 2 && i < 6 && j >= 2 && j < 6;
+            EXPECT_EQ(h.visible[top][texelIndex(i, j, 8)], inside ? 0.0 : 1.0) << i << "," << j;
+        }
+    EXPECT_EQ(h.partialTexels, 0);
+}
+
+TEST(BeamTracer, ClosedFormsAtAnyResolution) {
+    struct Case {
+        const char* name;
+        Geometry geometry;
+        Vec3 eye;
+        reference::UnoccludedFraction want;
+        double tolerance;
+    };
+    std::vector<Case> cases;
+    auto disk = [](double r, double h) {
+        Geometry g;
+        Quadric q;
+        q.kind = Quadric::Kind::Disk;
+        q.radius = r;
+        q.height = 0;
+        q.objectToWorld = translateMatrix(Vec3(0, 0, h));
+        q.worldToObject = translateMatrix(Vec3(0, 0, -h));
+        g.quadrics.push_back(q);
+        return g;
+    };
+    auto sphere = [](double r, const Vec3& c) {
+        Geometry g;
+        Quadric q;
+        q.radius = r;
+        q.zMin = -r;
+        q.zMax = r;
+        q.objectToWorld = translateMatrix(c);
+        q.worldToObject = translateMatrix(-c);
+        g.quadrics.push_back(q);
+        return g;
+    };
+    for (double h : {0.5, 1.0, 2.0})
+        cases.push_back({"disk", disk(1, h), Vec3(0.0), reference::coaxialDisk(1, h), 1e-12});
+    for (double d : {1.0, 2.0, 4.0})
+        cases.push_back({"sphere", sphere(0.5, Vec3(0, 0, d)), Vec3(0.0),
+                         reference::sphereAbove(0.5, d), 1e-12});
+    const double L = 1 << 16;
+    for (double wall : {0.5, 1.5}) {
+        Geometry g;
+        g.meshes.push_back(meshOf({{1, -L, -wall}, {1, L, -wall}, {1, L, wall}, {1, -L, wall}},
+                                  {0, 1, 2, 0, 2, 3}));
+        cases.push_back({"low wall", g, Vec3(0.0), reference::lowWall(1, wall), 1e-9});
+    }
+    for (double degrees : {60.0, 120.0}) {
+        const double b = degrees * kPi / 180, s = std::sin(b / 2), c = std::cos(b / 2);
+        Geometry g;
+        g.meshes.push_back(meshOf({{0, -L, 0}, {0, L, 0}, {s * L, L, c * L}, {s * L, -L, c * L},
+                                   {-s * L, L, c * L}, {-s * L, -L, c * L}},
+                                  {0, 1, 2, 0, 2, 3, 1, 0, 5, 1, 5, 4}));
+        cases.push_back({"v-groove", g, Vec3(0, 0, 1.0 / 1024), reference::vGroove(b), 1e-7});
+    }
+    std::map<std::string, double> worst;
+    for (int R : {2, 8, 30, 64, 256}) {
+        for (const Case& c : cases) {
+            BeamTracer tracer(c.geometry, {});
+            ExactHemicube e = tracer.trace(localFrame(c.eye, 0.7), R, Vec3(0, 0, 1));
+            double& w = worst[c.name];
+            w = std::max({w, std::abs(e.cosineWeightedVisible - c.want.cosineWeighted),
+                          std::abs(e.visibleFraction - c.want.unweighted)});
+            EXPECT_NEAR(e.cosineWeightedVisible, c.want.cosineWeighted, c.tolerance)
+                << c.name << " R " << R;
+            EXPECT_NEAR(e.visibleFraction, c.want.unweighted, c.tolerance) << c.name << " R " << R;
+            EXPECT_NEAR(sumOfTexels(e, false), c.want.unweighted, c.tolerance + 1e-7)
+                << c.name << " R " << R;
+        }
+    }
+    for (const auto& [name, error] : worst)
+        std::printf("closed form %-10s largest |error| %.3g\n", name.c_str(), error);
+}
+
+TEST(BeamTracer, InsideASphereSeesNothingAndEdgeOnTrianglesNothing) {
+    Geometry g;
+    Quadric q;
+    q.radius = 2;
+    q.zMin = -2;
+    q.zMax = 2;
+    g.quadrics.push_back(q);
+    ExactHemicube inside = BeamTracer(g, {}).trace(localFrame(Vec3(0.5, 0, 0), 0), 8, Vec3(0, 0, 1));
+    EXPECT_EQ(inside.visibleFraction, 0);
+    EXPECT_EQ(inside.cosineWeightedVisible, 0);
+    for (const auto& face : inside.visible)
+        for (double v : face) EXPECT_EQ(v, 0);
+    // A fan of triangles around the eye in a plane through it (a mesh vertex's own ring).
+    Geometry fan;
+    fan.meshes.push_back(meshOf({{0, 0, 0}, {1, 0, 0.3}, {0, 1, 0.3}, {-1, 0, -0.3}},
+                                {0, 1, 2, 0, 2, 3}));
+    ExactHemicube ring = BeamTracer(fan, {}).trace(localFrame(Vec3(0.0), 0), 16, Vec3(0, 0, 1));
+    EXPECT_EQ(ring.visibleFraction, 1);
+    EXPECT_EQ(ring.cosineWeightedVisible, 1);
+}
+
+TEST(BeamTracer, GlobalFramesCoverTheSphere) {
+    // A cube around the eye, open at one face: the open face's solid angle is visible.
+    Geometry g;
+    const double s = 1;
+    std::vector<Vec3> p = {{-s, -s, -s}, {s, -s, -s}, {s, s, -s}, {-s, s, -s},
+                           {-s, -s, s},  {s, -s, s},  {s, s, s},  {-s, s, s}};
+    // Five faces: all but +z.
+    g.meshes.push_back(meshOf(p, {0, 1, 2, 0, 2, 3, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5,
+                                  2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7}));
+    BeamTracer tracer(g, {});
+    HemicubeFrame frame = *HemicubeFrame::global(Vec3(0.1, -0.2, 0.05));
+    for (int R : {2, 16}) {
+        ExactHemicube h = tracer.trace(frame, R, Vec3(0, 0, 1));
+        const std::vector<Vec3> top = {Vec3(-s, -s, s) - frame.origin, Vec3(s, -s, s) - frame.origin,
+                                       Vec3(s, s, s) - frame.origin, Vec3(-s, s, s) - frame.origin};
+        EXPECT_NEAR(h.visibleFraction, solidAngle3(top) / (4 * kPi), 1e-13);
+        EXPECT_NEAR(h.cosineWeightedVisible, lambert3(top, Vec3(0, 0, 1)) / kPi, 1e-13);
+        EXPECT_NEAR(sumOfTexels(h, false), solidAngle3(top) / (4 * kPi), 1e-12);
+    }
+}
+
+TEST(BeamTracer, SphereOutlineKeepsTheSolidAngle) {
+    for (int n : {8, 64, 4096}) {
+        std::vector<Vec3> outline = sphereOutline(Vec3(0.3, 0.2, 3), 1, Vec3(0.0), n);
+        ASSERT_EQ(outline.size(), static_cast<size_t>(n));
+        const double q = 1 / glm::length(Vec3(0.3, 0.2, 3));
+        EXPECT_NEAR(solidAngle3(outline), 2 * kPi * (1 - std::sqrt(1 - q * q)), 1e-13) << n;
+    }
+    EXPECT_TRUE(sphereOutline(Vec3(0, 0, 1), 1, Vec3(0.0), 64).empty());  // on the surface
+}
+
+}  // namespace
+}  // namespace pbrt::beam
