@@ -12,9 +12,11 @@ Methods (each the same per-vertex visibility, through the real `pbrt` and `pbrt-
   gl-egl-hemicube-texel    OpenGL on EGL through the per-texel pipeline and the film
   embree-hemisphere-grid   hemisphere_camera, one ray at each pixel centre, 64 .. 65,536 rays
   embree-hemisphere-jitter hemisphere_camera with one random ray in each pixel (stratified)
+  exact                    exact_visibility: beam-traced hemicubes, the exact fractions (their
+                           only error is rounding; R sets the size of the coverage map only)
 Scenes: analytic occluders with closed forms (src/core/references.h), at several distances and
 tilts, some straddling the horizon; and real meshes from ../shared/scenes (the bunny; the
-killeroo at Loop levels 0 to 3), against an Embree hemicube at 512 per face side.
+killeroo at Loop levels 0 to 3), against the exact method (exact_visibility).
 Each point: |error| of the cosine-weighted and the unweighted visible fraction (mean over the
 vertices of the point), and the time per vertex: (run time - time of the same run with one
 frame) / (frames - 1), so loading, the BVH build and GL start-up are not counted.
@@ -53,7 +55,7 @@ def analytic_scenes():
         t = math.radians(tilt)
         c = (d * math.sin(t), 0, d * math.cos(t))
         q = r / d
-        world = "AttributeBegin Translate %g %g %g Shape \"sphere\" \"float radius\" %g AttributeEnd\n" % (c + (r,))
+        world = "AttributeBegin Translate %.17g %.17g %.17g Shape \"sphere\" \"float radius\" %.17g AttributeEnd\n" % (c + (r,))
         # A sphere wholly above the horizon blocks (r/d)^2 cos(tilt) of the cosine weight.
         scenes.append(("sphere r/d=%g tilt %d" % (q, tilt), world, 0.0, 1 - q * q * math.cos(t),
                        math.sqrt(1 - q * q)))
@@ -105,6 +107,11 @@ def method_header(method, size):
                 '%s\nCamera "hemisphere_camera"\nSurfaceIntegrator "visibility"\n'
                 'Accelerator "embree"\n' % (2 * h, h, sampler)), 2 * h * h
     R = size
+    if method == "exact":
+        return ('Film "film_noop"\nSampler "hemicube_sampler" "integer xresolution" 1 "integer yresolution" 1\n'
+                'Camera "hemicube_camera"\n'
+                'SurfaceIntegrator "exact_visibility" "string filename" "m.vismap"\n'
+                '  "integer xresolution" %d "integer yresolution" %d\n' % (R, R)), R
     film = 'Film "hemicube_vismap" "string filename" "m.vismap" "integer xresolution" %d "integer yresolution" %d\n' % (R, R)
     if method in ("embree-hemicube", "embree-hemicube-fast"):
         robust = "true" if method == "embree-hemicube" else "false"
@@ -137,7 +144,11 @@ def fractions(directory):
     out = {}
     for line in r.stdout.splitlines():
         d = json.loads(line)
-        out[d["frame_index"]] = (d["cosine_weighted_visible_fraction"], d["visible_fraction"])
+        if d.get("exact_visible_fraction") is not None:  # exact_visibility's coverage maps
+            out[d["frame_index"]] = (d["exact_cosine_weighted_visible_fraction"],
+                                     d["exact_visible_fraction"])
+        else:
+            out[d["frame_index"]] = (d["cosine_weighted_visible_fraction"], d["visible_fraction"])
     return out
 
 
@@ -168,7 +179,8 @@ def main():
     methods = [("embree-hemicube", resolutions), ("embree-hemicube-fast", resolutions),
                ("gl-egl-hemicube", resolutions), ("gl-osmesa-hemicube", resolutions),
                ("gl-egl-hemicube-texel", resolutions),
-               ("embree-hemisphere-grid", rays), ("embree-hemisphere-jitter", rays)]
+               ("embree-hemisphere-grid", rays), ("embree-hemisphere-jitter", rays),
+               ("exact", [8, 32, 128] if not args.quick else [8, 32])]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, world, offset, cos_ref, solid_ref in analytic_scenes():
@@ -186,9 +198,10 @@ def main():
                     print("%-22s %-26s %6d  %.3e s/vertex  cos err %.2e  solid err %.2e" %
                           (name, method, actual, t, ecos, esol), flush=True)
         for name, world, tris in real_meshes():
-            # Vertex frames of the mesh itself; the reference is Embree at 512 per face side.
+            # Vertex frames of the mesh itself; the reference is the exact method (its
+            # fractions do not depend on the map's resolution).
             vertices = 8 if args.quick else 48
-            ref_header, _ = method_header("embree-hemicube", 512)
+            ref_header, _ = method_header("exact", 32)
             reference = mesh_fractions(ref_header, world, tmp, vertices)
             for method, sizes in methods:
                 if method.startswith("embree-hemisphere"):

@@ -27,6 +27,7 @@ LABELS = {
     "gl-egl-hemicube-texel": "GL hemicube, EGL, per-texel pipeline",
     "embree-hemisphere-grid": "Embree hemisphere, pixel centres",
     "embree-hemisphere-jitter": "Embree hemisphere, jittered",
+    "exact": "Exact (beam-traced) hemicube",
 }
 ORDER = list(LABELS)
 
@@ -145,13 +146,17 @@ def write_doc(curves, meshes, analytic):
             continue
         sizes, t, e, u = curves[method]
         for s, ti, ei, ui in zip(sizes, t, e, u):
-            unit = "R = %d" % s if "hemicube" in method else "%d rays" % s
+            unit = "R = %d" % s if "hemicube" in method or method == "exact" else "%d rays" % s
             lines.append("| %s | %s | %s | %s | %s |" % (LABELS[method], unit, fmt(ti), fmt(ei), fmt(ui)))
+        if method == "exact":  # no convergence: the error is the scenes' own (finite walls)
+            rates.append("| %s | none: exact at every R | %s | %s |" % (
+                LABELS[method], fmt(t[0]), fmt(t[0])))
+            continue
         k = slope(sizes, e)
         rates.append("| %s | %.2f (per %s) | %s | %s |" % (
             LABELS[method], k, "R" if "hemicube" in method else "ray count",
             fmt(time_for(t, e, 1e-3)), fmt(time_for(t, e, 1e-4))))
-    mesh_lines = ["| mesh | triangles | method | R | time per vertex (s) | cosine error vs R=512 |",
+    mesh_lines = ["| mesh | triangles | method | R | time per vertex (s) | cosine error vs exact |",
                   "|---|---|---|---|---|---|"]
     for r in sorted(meshes, key=lambda r: (r["triangles"], ORDER.index(r["method"]), r["size"])):
         if r["size"] in (16, 32, 64, 128):

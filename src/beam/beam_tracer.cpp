@@ -55,9 +55,41 @@ double regularPolygonSolidAngle(double beta, int n) {
     return n * 2 * std::atan2(triple, denominator);
 }
 
+// Regions at most this many polygons go to Clipper together: a union's cost grows faster than
+// its input (every scan line meets more edges), so crowded regions are halved first.
+constexpr size_t kUnionBatch = 16;
+
+Polygon2 rect(double x0, double y0, double x1, double y1) {
+    return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+// A rectangle of texels [i0, i1) x [j0, j1) and the polygons (texel units) inside it.
+struct Region {
+    std::vector<Polygon2> pieces;
+    int i0, i1, j0, j1;
+};
+
+// Halves a region of more than one texel along the texel line nearest its middle, across its
+// longer side, and pushes both halves.
+void splitRegion(Region& region, std::vector<Region>& out) {
+    const bool alongX = region.i1 - region.i0 >= region.j1 - region.j0;
+    const int middle = alongX ? (region.i0 + region.i1) / 2 : (region.j0 + region.j1) / 2;
+    Region lower{{}, region.i0, alongX ? middle : region.i1, region.j0, alongX ? region.j1 : middle};
+    Region upper{{}, alongX ? middle : region.i0, region.i1, alongX ? region.j0 : middle, region.j1};
+    Polygon2 below, above;
+    for (const Polygon2& p : region.pieces) {
+        splitAxis(p, alongX ? 0 : 1, middle, below, above);
+        if (!below.empty()) lower.pieces.push_back(below);
+        if (!above.empty()) upper.pieces.push_back(above);
+    }
+    region.pieces.clear();
+    out.push_back(std::move(lower));
+    out.push_back(std::move(upper));
+}
+
 struct FaceWork {
     std::vector<uint32_t> candidates;
-    ClipperLib::Paths paths;
+    std::vector<Polygon2> pieces;
     std::vector<Vec3> clipA, clipB;
 };
 
@@ -231,12 +263,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             const double area = signedArea(projected);
             if (!(area != 0)) return;
             if (area < 0) std::reverse(projected.begin(), projected.end());
-            ClipperLib::Path path;
-            path.reserve(projected.size());
-            for (const Point2& p : projected)
-                path.emplace_back(static_cast<ClipperLib::cInt>(std::llround(p.x * toInteger)),
-                                  static_cast<ClipperLib::cInt>(std::llround(p.y * toInteger)));
-            work.paths.push_back(std::move(path));
+            work.pieces.push_back(std::move(projected));
         };
         for (uint32_t t : work.candidates) {
             const Vec3 a = Vec3(triangles_[3 * t]) - eye, b = Vec3(triangles_[3 * t + 1]) - eye,
@@ -250,30 +277,9 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             addPolygon({a, b, c});
         }
         for (const std::vector<Vec3>& outline : outlines) addPolygon(outline);
-        polygons[f] = static_cast<int64_t>(work.paths.size());
-        if (work.paths.empty()) return;
+        polygons[f] = static_cast<int64_t>(work.pieces.size());
+        if (work.pieces.empty()) return;
 
-        ClipperLib::Paths united;
-        {
-            ClipperLib::Clipper clipper;
-            clipper.AddPaths(work.paths, ClipperLib::ptSubject, true);
-            clipper.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero,
-                            ClipperLib::pftNonZero);
-        }
-        work.paths.clear();
-        std::vector<Polygon2> contours;
-        contours.reserve(united.size());
-        for (const ClipperLib::Path& path : united) {
-            Polygon2 contour;
-            contour.reserve(path.size());
-            for (const ClipperLib::IntPoint& p : path)
-                contour.push_back({static_cast<double>(p.X) * toTexel,
-                                   static_cast<double>(p.Y) * toTexel});
-            unionVertices[f] += static_cast<int64_t>(contour.size());
-            contours.push_back(std::move(contour));
-        }
-
-        // Totals, from the contours in face coordinates.
         const double toFace = 2.0 / R;
         auto faceCoordinates = [&](const Polygon2& texels) {
             Polygon2 p(texels.size());
@@ -283,9 +289,10 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         };
         const Vec3 axis(glm::dot(basis.sAxis, axisInFrame), glm::dot(basis.tAxis, axisInFrame),
                         glm::dot(basis.forward, axisInFrame));
+        // The frame's totals, from covered polygons that do not overlap one another.
         Polygon2 clipped;
-        for (const Polygon2& contour : contours) {
-            const Polygon2 p = faceCoordinates(contour);
+        auto addToTotals = [&](const Polygon2& texels) {
+            const Polygon2 p = faceCoordinates(texels);
             blockedSolid[f] += signedSolidAngle(p);
             if (frame.local) {
                 blockedCosine[f] += signedProjectedSolidAngle(p, axis);
@@ -293,52 +300,104 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
                 clipHalfPlane(p, axis.x, axis.y, axis.z, clipped);
                 blockedCosine[f] += signedProjectedSolidAngle(clipped, axis);
             }
-        }
-
-        // Texels: halve the region along its longer side until one texel is left.
-        struct Region {
-            std::vector<Polygon2> pieces;
-            int i0, i1, j0, j1;
         };
+        auto coverWholly = [&](const Region& region) {
+            for (int j = region.j0; j < region.j1; ++j)
+                for (int i = region.i0; i < region.i1; ++i) visible[texelIndex(i, j, R)] = 0;
+            addToTotals(rect(region.i0, region.j0, region.i1, region.j1));
+        };
+
+        // Phase 1: halve the face (along texel lines) while a region holds many polygons, so
+        // that each union is small; a region one polygon covers is done.
         std::vector<Region> stack;
-        stack.push_back({std::move(contours), range.i0, range.i1, range.j0, range.j1});
+        stack.push_back({std::move(work.pieces), range.i0, range.i1, range.j0, range.j1});
+        std::vector<Region> leaves;
         while (!stack.empty()) {
             Region region = std::move(stack.back());
             stack.pop_back();
-            double area = 0;
-            for (const Polygon2& p : region.pieces) area += signedArea(p);
+            if (region.pieces.empty()) continue;
             const double full = double(region.i1 - region.i0) * (region.j1 - region.j0);
-            if (!(area > 0)) continue;
-            if (area >= full * (1 - kFullTolerance)) {
-                for (int j = region.j0; j < region.j1; ++j)
-                    for (int i = region.i0; i < region.i1; ++i) visible[texelIndex(i, j, R)] = 0;
+            bool covered = false;
+            for (const Polygon2& p : region.pieces)
+                if (signedArea(p) >= full * (1 - kFullTolerance)) {
+                    covered = true;
+                    break;
+                }
+            if (covered) {
+                coverWholly(region);
                 continue;
             }
-            if (region.i1 - region.i0 == 1 && region.j1 - region.j0 == 1) {
-                double solid = 0;
-                for (const Polygon2& p : region.pieces) solid += signedSolidAngle(faceCoordinates(p));
-                const double covered =
-                    std::clamp(solid / weights->solidAngle(face, region.i0, region.j0), 0.0, 1.0);
-                visible[texelIndex(region.i0, region.j0, R)] = 1 - covered;
-                partial[f] += covered > 0 && covered < 1;
+            if (region.pieces.size() <= kUnionBatch ||
+                (region.i1 - region.i0 == 1 && region.j1 - region.j0 == 1)) {
+                leaves.push_back(std::move(region));
                 continue;
             }
-            const bool alongX = region.i1 - region.i0 >= region.j1 - region.j0;
-            const int middle =
-                alongX ? (region.i0 + region.i1) / 2 : (region.j0 + region.j1) / 2;
-            Region lower{{}, region.i0, alongX ? middle : region.i1, region.j0,
-                         alongX ? region.j1 : middle};
-            Region upper{{}, alongX ? middle : region.i0, region.i1, alongX ? region.j0 : middle,
-                         region.j1};
-            Polygon2 below, above;
-            for (const Polygon2& p : region.pieces) {
-                splitAxis(p, alongX ? 0 : 1, middle, below, above);
-                if (!below.empty()) lower.pieces.push_back(below);
-                if (!above.empty()) upper.pieces.push_back(above);
+            splitRegion(region, stack);
+        }
+
+        // Phase 2: per leaf region, the union (Clipper), its totals, then its texels.
+        ClipperLib::Paths paths, united;
+        for (Region& leaf : leaves) {
+            std::vector<Polygon2> contours;
+            if (leaf.pieces.size() == 1) {
+                contours = std::move(leaf.pieces);
+            } else {
+                paths.clear();
+                for (const Polygon2& piece : leaf.pieces) {
+                    ClipperLib::Path path;
+                    path.reserve(piece.size());
+                    for (const Point2& p : piece)
+                        path.emplace_back(
+                            static_cast<ClipperLib::cInt>(std::llround(p.x * toInteger)),
+                            static_cast<ClipperLib::cInt>(std::llround(p.y * toInteger)));
+                    paths.push_back(std::move(path));
+                }
+                ClipperLib::Clipper clipper;
+                clipper.AddPaths(paths, ClipperLib::ptSubject, true);
+                united.clear();
+                clipper.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero,
+                                ClipperLib::pftNonZero);
+                contours.reserve(united.size());
+                for (const ClipperLib::Path& path : united) {
+                    Polygon2 contour;
+                    contour.reserve(path.size());
+                    for (const ClipperLib::IntPoint& p : path)
+                        contour.push_back({static_cast<double>(p.X) * toTexel,
+                                           static_cast<double>(p.Y) * toTexel});
+                    contours.push_back(std::move(contour));
+                }
             }
-            region.pieces.clear();
-            stack.push_back(std::move(lower));
-            stack.push_back(std::move(upper));
+            for (const Polygon2& contour : contours) {
+                unionVertices[f] += static_cast<int64_t>(contour.size());
+                addToTotals(contour);
+            }
+            // Halve along texel lines down to single texels, each integrated in closed form.
+            stack.push_back({std::move(contours), leaf.i0, leaf.i1, leaf.j0, leaf.j1});
+            while (!stack.empty()) {
+                Region region = std::move(stack.back());
+                stack.pop_back();
+                double area = 0;
+                for (const Polygon2& p : region.pieces) area += signedArea(p);
+                const double full = double(region.i1 - region.i0) * (region.j1 - region.j0);
+                if (!(area > 0)) continue;
+                if (area >= full * (1 - kFullTolerance)) {
+                    for (int j = region.j0; j < region.j1; ++j)
+                        for (int i = region.i0; i < region.i1; ++i)
+                            visible[texelIndex(i, j, R)] = 0;
+                    continue;
+                }
+                if (region.i1 - region.i0 == 1 && region.j1 - region.j0 == 1) {
+                    double solid = 0;
+                    for (const Polygon2& p : region.pieces)
+                        solid += signedSolidAngle(faceCoordinates(p));
+                    const double coveredFraction = std::clamp(
+                        solid / weights->solidAngle(face, region.i0, region.j0), 0.0, 1.0);
+                    visible[texelIndex(region.i0, region.j0, R)] = 1 - coveredFraction;
+                    partial[f] += coveredFraction > 0 && coveredFraction < 1;
+                    continue;
+                }
+                splitRegion(region, stack);
+            }
         }
     });
 

@@ -228,6 +228,53 @@ class RealMeshes(unittest.TestCase):
                 self.assertEqual(json.load(f)["frames"], 200)
 
 
+class ExactVisibility(unittest.TestCase):
+    """scenes/bunny-exact.pbrt: exact_visibility on the bunny's vertices, against the ray-traced
+    maps of bunny-vertices.pbrt (the same frames), through pbrt-vismap."""
+
+    def test_exact_maps_of_the_bunny_bound_the_ray_traced_ones(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            frames = ["--frames", "0:24"]
+            r = run([PBRT, "--quiet", "--stats", "s.json"] + frames +
+                    [os.path.join(SCENES, "bunny-exact.pbrt")], cwd=tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "s.json")) as f:
+                s = json.load(f)
+            n = s["frames"]  # vertices 0-23 less those without a normal
+            self.assertGreater(n, 16)
+            self.assertEqual(s["texels_computed"], n * 3 * 32 * 32)
+            self.assertGreater(s["exact_partial_texels"], 0)
+            r = run([PBRT, "--quiet"] + frames + [os.path.join(SCENES, "bunny-vertices.pbrt")],
+                    cwd=tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            exact = sorted(f for f in os.listdir(tmp) if f.startswith("bunny_exact."))
+            self.assertEqual(len(exact), n)
+            r = run([VISMAP, "info", os.path.join(tmp, exact[0])])
+            self.assertIn("coverage-float", r.stdout)
+            stats = [json.loads(l) for l in
+                     run([VISMAP, "stats", "--json"] + [os.path.join(tmp, f) for f in exact]).stdout.splitlines()]
+            for e in stats:
+                traced = json.loads(run([VISMAP, "stats", "--json", os.path.join(
+                    tmp, "bunny.%d.vismap" % e["frame_index"])]).stdout)
+                # The texels hold fractions of solid angle, so the solid-angle fraction summed
+                # from them is the header's exact one (to float rounding).
+                self.assertAlmostEqual(e["visible_fraction"], e["exact_visible_fraction"], places=6)
+                # A 32 x 32 ray-traced map is within a few thousandths of the exact fractions.
+                self.assertLess(abs(traced["cosine_weighted_visible_fraction"] -
+                                    e["exact_cosine_weighted_visible_fraction"]), 0.02)
+                self.assertLess(abs(traced["visible_fraction"] - e["exact_visible_fraction"]), 0.02)
+            self.assertGreater(sum(e["fractional_texels"] for e in stats), 0)
+            # diff compares a coverage map with a binary one texel by texel.
+            r = run([VISMAP, "diff", os.path.join(tmp, exact[1]),
+                     os.path.join(tmp, exact[1].replace("bunny_exact", "bunny"))])
+            self.assertIn("texels differ (by at most", r.stdout)
+            # --resume finds every exact frame complete.
+            r = run([PBRT] + frames + ["--resume", os.path.join(SCENES, "bunny-exact.pbrt")],
+                    cwd=tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("%d frame(s) were already complete" % n, r.stderr + r.stdout)
+
+
 class BadFrames(unittest.TestCase):
     def test_a_bad_frame_fails_alone(self):
         scene = """Film "hemicube_vismap" "string filename" "f.vismap" "integer xresolution" 8 "integer yresolution" 8
