@@ -2,7 +2,7 @@
 """What accuracy costs in time: sweeps the ways of computing per-vertex visibility and writes
 bench/results/accuracy.csv (one row per method, resolution and scene).
 
-    bench/accuracy.py [--quick] [--out DIR]
+    bench/accuracy.py [--quick] [--out DIR] [--methods A,B]
 
 Methods (each the same per-vertex visibility, through the real `pbrt` and `pbrt-vismap`):
   embree-hemicube          ray-traced hemicube, Embree robust mode, R = 8 .. 256 per face side
@@ -171,7 +171,11 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="fewer sizes and frames (a smoke run)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
+    ap.add_argument("--methods", default="",
+                    help="comma-separated methods to (re)measure; their rows replace those in "
+                         "the existing accuracy.csv, the other rows are kept")
     args = ap.parse_args()
+    only = [m for m in args.methods.split(",") if m]
     os.makedirs(args.out, exist_ok=True)
     resolutions = [8, 16, 32, 64] if args.quick else [8, 16, 32, 64, 128, 256]
     rays = [64, 1024, 16384] if args.quick else [64, 256, 1024, 4096, 16384, 65536]
@@ -181,6 +185,11 @@ def main():
                ("gl-egl-hemicube-texel", resolutions),
                ("embree-hemisphere-grid", rays), ("embree-hemisphere-jitter", rays),
                ("exact", [8, 32, 128] if not args.quick else [8, 32])]
+    if only:
+        unknown = [m for m in only if m not in dict(methods)]
+        if unknown:
+            sys.exit("accuracy.py: unknown method(s) %s" % ", ".join(unknown))
+        methods = [(m, sizes) for m, sizes in methods if m in only]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, world, offset, cos_ref, solid_ref in analytic_scenes():
@@ -218,6 +227,10 @@ def main():
                     print("%-22s %-26s %6d  %.3e s/vertex  cos err %.2e  solid err %.2e" %
                           (name, method, actual, t, ecos, esol), flush=True)
     path = os.path.join(args.out, "accuracy.csv")
+    if only and os.path.exists(path):
+        with open(path) as f:
+            kept = [r for r in csv.DictReader(f) if r["method"] not in only]
+        rows = kept + rows
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()

@@ -62,6 +62,8 @@ void decodeFile(const std::string& bytes) {
         broken("inspectVismap's face table does not match its header");
     const uint64_t texels = uint64_t(info.header.width) * info.header.height;
     if (texels * info.header.faceCount > kMaxDecodedTexels) {
+        // Binary streams only: coverage streams are validated by decoding them.
+        if (info.header.texelEncoding != pbrt::VismapTexelEncoding::BinaryRle) return;
         for (size_t f = 0; f < info.faceOffsets.size(); ++f) {
             try {
                 pbrt::rleValidate(
@@ -84,6 +86,16 @@ void decodeFile(const std::string& bytes) {
         if (face.size() != texels) broken("face size");
         for (uint8_t t : face)
             if (t > 1) broken("a decoded texel is neither 0 nor 1");
+    }
+    const bool coverage = map.header.texelEncoding == pbrt::VismapTexelEncoding::CoverageFloat;
+    if (coverage != !map.coverage.empty()) broken("coverage arrays without a coverage encoding");
+    for (size_t f = 0; f < map.coverage.size(); ++f) {
+        if (map.coverage[f].size() != texels) broken("coverage face size");
+        for (size_t t = 0; t < texels; ++t) {
+            const float c = map.coverage[f][t];
+            if (!(c >= 0 && c <= 1)) broken("a decoded coverage is outside [0, 1]");
+            if (map.faces[f][t] != (c >= 0.5f ? 1 : 0)) broken("the binary view disagrees");
+        }
     }
     std::string again;
     try {
@@ -174,6 +186,24 @@ void writeSeeds(const std::string& dir) {
             map.header.frameIndex = pattern * 17 - 3;
             map.header.flags = pattern == 2 ? 0xABCD0000u : 0;
             map.header.position = {0.5 * pattern, -1.0, 2.0};
+            emit(map);
+        }
+    }
+    // Coverage maps (texel encoding 2): fractional texels, runs of equal values, exact fields.
+    for (const Kind& k : kinds) {
+        for (int pattern = 0; pattern < 2; ++pattern) {
+            pbrt::Vismap map =
+                pbrt::makeCoverageVismap(k.type, k.w, k.h, pattern == 0 ? 1.0f : 0.0f);
+            if (pattern == 1)
+                for (auto& face : map.coverage)
+                    for (size_t i = 0; i < face.size(); ++i)
+                        face[i] = (rnd() >> 9) % 3 == 0 ? float(rnd() >> 8) / float(1 << 24)
+                                                        : float((rnd() >> 7) & 1);
+            pbrt::vismapClearBelowHorizon(map);
+            pbrt::vismapUpdateBinaryView(map);
+            map.header.frameIndex = 40 + pattern;
+            map.header.exactVisible = pattern == 1 ? 0.375 : map.header.exactVisible;
+            map.header.exactCosineWeighted = pattern == 1 ? 0.5 : map.header.exactCosineWeighted;
             emit(map);
         }
     }

@@ -26,9 +26,9 @@ constexpr double kEdgeOnTolerance = 1e-12;
 constexpr double kFullTolerance = 1e-12;
 
 std::string describe(const Quadric& q) {
-    std::string where = q.origin.location.valid()
-                            ? q.origin.location.path() + ":" + std::to_string(q.origin.location.line)
-                            : std::string("a shape");
+    std::string where = q.origin.location.valid() ? q.origin.location.path() + ":" +
+                                                        std::to_string(q.origin.location.line)
+                                                  : std::string("a shape");
     return where + ": '" + q.origin.type + "'";
 }
 
@@ -74,8 +74,10 @@ struct Region {
 void splitRegion(Region& region, std::vector<Region>& out) {
     const bool alongX = region.i1 - region.i0 >= region.j1 - region.j0;
     const int middle = alongX ? (region.i0 + region.i1) / 2 : (region.j0 + region.j1) / 2;
-    Region lower{{}, region.i0, alongX ? middle : region.i1, region.j0, alongX ? region.j1 : middle};
-    Region upper{{}, alongX ? middle : region.i0, region.i1, alongX ? region.j0 : middle, region.j1};
+    Region lower{
+        {}, region.i0, alongX ? middle : region.i1, region.j0, alongX ? region.j1 : middle};
+    Region upper{
+        {}, alongX ? middle : region.i0, region.i1, alongX ? region.j0 : middle, region.j1};
     Polygon2 below, above;
     for (const Polygon2& p : region.pieces) {
         splitAxis(p, alongX ? 0 : 1, middle, below, above);
@@ -123,63 +125,58 @@ std::vector<Vec3> sphereOutline(const Vec3& centre, double radius, const Vec3& e
     return outline;
 }
 
-std::vector<glm::vec3> BeamTracer::gatherTriangles(const Geometry& geometry,
-                                                   const BeamOptions& options,
-                                                   std::vector<std::string>* approximations) {
-    (void)options;
-    std::vector<bool> exact(geometry.quadrics.size(), false);
-    for (size_t k = 0; k < geometry.quadrics.size(); ++k) {
-        const Quadric& q = geometry.quadrics[k];
-        const bool full = q.phiMax >= kTwoPi * (1 - 1e-12);
-        const bool whole = q.kind == Quadric::Kind::Sphere
-                               ? full && q.zMin <= -q.radius && q.zMax >= q.radius
-                               : full && q.innerRadius <= 0;
-        const double scale = similarityScale(q.objectToWorld);
-        exact[k] = whole && scale > 0 && q.radius > 0;
-        if (!exact[k] && approximations)
-            approximations->push_back(
-                describe(q) +
-                (scale > 0 ? " is partial (zmin, zmax, phimax or innerradius)"
-                           : " is scaled unevenly") +
-                ": exact_visibility uses its tessellation, so its outline is a polygon's");
-    }
-    std::vector<glm::vec3> triangles;
-    for (const TriangleMesh& mesh : geometry.meshes) {
-        if (mesh.analytic >= 0 && static_cast<size_t>(mesh.analytic) < exact.size() &&
-            exact[mesh.analytic])
-            continue;
-        triangles.reserve(triangles.size() + mesh.indices.size());
-        for (uint32_t index : mesh.indices) triangles.push_back(mesh.positions[index]);
-    }
-    return triangles;
+namespace {
+// Whether a quadric is kept exact (a whole sphere or disk under a similarity); the others are
+// drawn from their tessellation.
+bool keptExact(const Quadric& q) {
+    const bool full = q.phiMax >= kTwoPi * (1 - 1e-12);
+    const bool whole = q.kind == Quadric::Kind::Sphere ? q.zMin <= -q.radius && q.zMax >= q.radius
+                                                       : q.innerRadius <= 0;
+    return full && whole && q.radius > 0 && similarityScale(q.objectToWorld) > 0;
 }
+}  // namespace
 
 BeamTracer::BeamTracer(const Geometry& geometry, const BeamOptions& options)
     : quadricSegments_(options.quadricSegments) {
     if (quadricSegments_ < 3) throw std::invalid_argument("quadric segments must be at least 3");
-    triangles_ = gatherTriangles(geometry, options, &approximations_);
-    bvh_ = TriangleBvh(triangles_);
     const int n = quadricSegments_;
     // A regular n-gon of this circumradius has the disk's area.
     const double diskScale = std::sqrt((kTwoPi / n) / std::sin(kTwoPi / n));
-    for (const Quadric& q : geometry.quadrics) {
-        const bool full = q.phiMax >= kTwoPi * (1 - 1e-12);
-        const double scale = similarityScale(q.objectToWorld);
-        if (!(scale > 0) || !(q.radius > 0) || !full) continue;
-        if (q.kind == Quadric::Kind::Sphere) {
-            if (q.zMin <= -q.radius && q.zMax >= q.radius)
-                spheres_.push_back({transformPoint(q.objectToWorld, Vec3(0.0)), q.radius * scale});
-        } else if (q.innerRadius <= 0) {
-            std::vector<Vec3> outline(static_cast<size_t>(n));
-            for (int k = 0; k < n; ++k) {
-                const double phi = kTwoPi * k / n;
-                const double r = q.radius * diskScale;
-                outline[k] = transformPoint(q.objectToWorld,
-                                            Vec3(r * std::cos(phi), r * std::sin(phi), q.height));
-            }
-            polygons_.push_back(std::move(outline));
+    std::vector<bool> exact(geometry.quadrics.size(), false);
+    for (size_t k = 0; k < geometry.quadrics.size(); ++k) {
+        const Quadric& q = geometry.quadrics[k];
+        exact[k] = keptExact(q);
+        if (!exact[k]) {
+            approximations_.push_back(
+                describe(q) +
+                (similarityScale(q.objectToWorld) > 0
+                     ? " is partial (zmin, zmax, phimax or innerradius)"
+                     : " is scaled unevenly") +
+                ": exact_visibility uses its tessellation, so its outline is a polygon's");
+            continue;
         }
+        const double scale = similarityScale(q.objectToWorld);
+        if (q.kind == Quadric::Kind::Sphere) {
+            spheres_.push_back({transformPoint(q.objectToWorld, Vec3(0.0)), q.radius * scale});
+            continue;
+        }
+        std::vector<Vec3> outline(static_cast<size_t>(n));
+        for (int k = 0; k < n; ++k) {
+            const double phi = kTwoPi * k / n;
+            const double r = q.radius * diskScale;
+            outline[k] = transformPoint(q.objectToWorld,
+                                        Vec3(r * std::cos(phi), r * std::sin(phi), q.height));
+        }
+        polygons_.push_back(std::move(outline));
     }
+    for (const TriangleMesh& mesh : geometry.meshes) {
+        if (mesh.analytic >= 0 && static_cast<size_t>(mesh.analytic) < exact.size() &&
+            exact[mesh.analytic])
+            continue;  // the quadric's outline stands in for its tessellation
+        triangles_.reserve(triangles_.size() + mesh.indices.size());
+        for (uint32_t index : mesh.indices) triangles_.push_back(mesh.positions[index]);
+    }
+    bvh_ = TriangleBvh(triangles_);
 }
 
 ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
@@ -224,8 +221,8 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
     const double toInteger = std::ldexp(1.0, bits), toTexel = std::ldexp(1.0, -bits);
 
     std::vector<double> blockedSolid(faceCount, 0), blockedCosine(faceCount, 0);
-    std::vector<int64_t> candidates(faceCount, 0), polygons(faceCount, 0), unionVertices(faceCount, 0),
-        partial(faceCount, 0);
+    std::vector<int64_t> candidates(faceCount, 0), polygons(faceCount, 0),
+        unionVertices(faceCount, 0), partial(faceCount, 0);
 
     parallelFor(faceCount, [&](int64_t f) {
         const CubeFace face = *cubeFaceFromIndex(static_cast<int>(f));
@@ -245,19 +242,20 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         candidates[f] = static_cast<int64_t>(work.candidates.size());
         const double half = 0.5 * R;
         auto addPolygon = [&](const std::vector<Vec3>& polygon) {
-            work.clipA = polygon;
-            for (int p = 0; p < 4; ++p) {
-                clipPlane3(work.clipA, planes[p], work.clipB);
+            work.clipA.resize(polygon.size());
+            for (size_t k = 0; k < polygon.size(); ++k)
+                work.clipA[k] = Vec3(glm::dot(sAxis, polygon[k]), glm::dot(tAxis, polygon[k]),
+                                     glm::dot(forward, polygon[k]));
+            for (int side = 0; side < 4; ++side) {
+                clipFrustumSide(work.clipA, side, work.clipB);
                 work.clipA.swap(work.clipB);
                 if (work.clipA.empty()) return;
             }
             Polygon2 projected;
             projected.reserve(work.clipA.size());
-            for (const Vec3& p : work.clipA) {
-                const double w = glm::dot(forward, p);
-                if (!(w > 0)) return;
-                projected.push_back({(glm::dot(sAxis, p) / w + 1) * half,
-                                     (glm::dot(tAxis, p) / w + 1) * half});
+            for (const Vec3& h : work.clipA) {
+                if (!(h.z > 0)) return;
+                projected.push_back({(h.x / h.z + 1) * half, (h.y / h.z + 1) * half});
             }
             projected = clipRect(projected, range.i0, range.j0, range.i1, range.j1);
             const double area = signedArea(projected);
@@ -266,13 +264,13 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             work.pieces.push_back(std::move(projected));
         };
         for (uint32_t t : work.candidates) {
-            const Vec3 a = Vec3(triangles_[3 * t]) - eye, b = Vec3(triangles_[3 * t + 1]) - eye,
-                       c = Vec3(triangles_[3 * t + 2]) - eye;
+            const size_t first = 3 * static_cast<size_t>(t);
+            const Vec3 a = Vec3(triangles_[first]) - eye, b = Vec3(triangles_[first + 1]) - eye,
+                       c = Vec3(triangles_[first + 2]) - eye;
             const Vec3 normal = glm::cross(b - a, c - a);
             const double length = glm::length(normal);
             const double reach = std::max({glm::length(a), glm::length(b), glm::length(c)});
-            if (!(length > 0) ||
-                std::abs(glm::dot(normal, a)) <= kEdgeOnTolerance * length * reach)
+            if (!(length > 0) || std::abs(glm::dot(normal, a)) <= kEdgeOnTolerance * length * reach)
                 continue;
             addPolygon({a, b, c});
         }
@@ -312,6 +310,15 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         std::vector<Region> stack;
         stack.push_back({std::move(work.pieces), range.i0, range.i1, range.j0, range.j1});
         std::vector<Region> leaves;
+        // Single texels crowded with polygons (a far, finely tessellated mesh) are halved
+        // further, at exact binary fractions of the texel; their pieces' covered solid angles
+        // add up in coveredSolid.
+        struct Cell {
+            std::vector<Polygon2> pieces;
+            double x0, x1, y0, y1;
+        };
+        std::vector<Cell> cells;
+        std::vector<double> coveredSolid;
         while (!stack.empty()) {
             Region region = std::move(stack.back());
             stack.pop_back();
@@ -327,46 +334,102 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
                 coverWholly(region);
                 continue;
             }
-            if (region.pieces.size() <= kUnionBatch ||
-                (region.i1 - region.i0 == 1 && region.j1 - region.j0 == 1)) {
+            if (region.pieces.size() <= kUnionBatch) {
                 leaves.push_back(std::move(region));
+                continue;
+            }
+            if (region.i1 - region.i0 == 1 && region.j1 - region.j0 == 1) {
+                cells.push_back({std::move(region.pieces), double(region.i0), double(region.i1),
+                                 double(region.j0), double(region.j1)});
                 continue;
             }
             splitRegion(region, stack);
         }
 
-        // Phase 2: per leaf region, the union (Clipper), its totals, then its texels.
+        // The union of a region's pieces (Clipper), as outer contours and holes.
         ClipperLib::Paths paths, united;
-        for (Region& leaf : leaves) {
-            std::vector<Polygon2> contours;
-            if (leaf.pieces.size() == 1) {
-                contours = std::move(leaf.pieces);
-            } else {
-                paths.clear();
-                for (const Polygon2& piece : leaf.pieces) {
-                    ClipperLib::Path path;
-                    path.reserve(piece.size());
-                    for (const Point2& p : piece)
-                        path.emplace_back(
-                            static_cast<ClipperLib::cInt>(std::llround(p.x * toInteger)),
-                            static_cast<ClipperLib::cInt>(std::llround(p.y * toInteger)));
-                    paths.push_back(std::move(path));
-                }
-                ClipperLib::Clipper clipper;
-                clipper.AddPaths(paths, ClipperLib::ptSubject, true);
-                united.clear();
-                clipper.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero,
-                                ClipperLib::pftNonZero);
-                contours.reserve(united.size());
-                for (const ClipperLib::Path& path : united) {
-                    Polygon2 contour;
-                    contour.reserve(path.size());
-                    for (const ClipperLib::IntPoint& p : path)
-                        contour.push_back({static_cast<double>(p.X) * toTexel,
-                                           static_cast<double>(p.Y) * toTexel});
-                    contours.push_back(std::move(contour));
-                }
+        auto unite = [&](std::vector<Polygon2>& pieces) {
+            if (pieces.size() == 1) return std::move(pieces);
+            paths.clear();
+            for (const Polygon2& piece : pieces) {
+                ClipperLib::Path path;
+                path.reserve(piece.size());
+                for (const Point2& p : piece)
+                    path.emplace_back(static_cast<ClipperLib::cInt>(std::llround(p.x * toInteger)),
+                                      static_cast<ClipperLib::cInt>(std::llround(p.y * toInteger)));
+                paths.push_back(std::move(path));
             }
+            ClipperLib::Clipper clipper;
+            clipper.AddPaths(paths, ClipperLib::ptSubject, true);
+            united.clear();
+            clipper.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero,
+                            ClipperLib::pftNonZero);
+            std::vector<Polygon2> contours;
+            contours.reserve(united.size());
+            for (const ClipperLib::Path& path : united) {
+                Polygon2 contour;
+                contour.reserve(path.size());
+                for (const ClipperLib::IntPoint& p : path)
+                    contour.push_back(
+                        {static_cast<double>(p.X) * toTexel, static_cast<double>(p.Y) * toTexel});
+                contours.push_back(std::move(contour));
+            }
+            return contours;
+        };
+
+        // Sub-texel cells, down to 2^-8 of a texel.
+        if (!cells.empty()) coveredSolid.assign(static_cast<size_t>(R) * R, 0.0);
+        while (!cells.empty()) {
+            Cell cell = std::move(cells.back());
+            cells.pop_back();
+            const int64_t t = texelIndex(static_cast<int>(std::floor(cell.x0)),
+                                         static_cast<int>(std::floor(cell.y0)), R);
+            const double width = cell.x1 - cell.x0, height = cell.y1 - cell.y0;
+            bool covered = false;
+            for (const Polygon2& p : cell.pieces)
+                if (signedArea(p) >= width * height * (1 - kFullTolerance)) {
+                    covered = true;
+                    break;
+                }
+            if (covered) {
+                const Polygon2 whole = rect(cell.x0, cell.y0, cell.x1, cell.y1);
+                coveredSolid[t] += signedSolidAngle(faceCoordinates(whole));
+                addToTotals(whole);
+                continue;
+            }
+            if (cell.pieces.size() <= kUnionBatch || width <= 1.0 / 256) {
+                for (const Polygon2& contour : unite(cell.pieces)) {
+                    unionVertices[f] += static_cast<int64_t>(contour.size());
+                    coveredSolid[t] += signedSolidAngle(faceCoordinates(contour));
+                    addToTotals(contour);
+                }
+                continue;
+            }
+            const bool alongX = width >= height;
+            const double middle = alongX ? 0.5 * (cell.x0 + cell.x1) : 0.5 * (cell.y0 + cell.y1);
+            Cell lower{{}, cell.x0, alongX ? middle : cell.x1, cell.y0, alongX ? cell.y1 : middle};
+            Cell upper{{}, alongX ? middle : cell.x0, cell.x1, alongX ? cell.y0 : middle, cell.y1};
+            Polygon2 below, above;
+            for (const Polygon2& p : cell.pieces) {
+                splitAxis(p, alongX ? 0 : 1, middle, below, above);
+                if (!below.empty()) lower.pieces.push_back(below);
+                if (!above.empty()) upper.pieces.push_back(above);
+            }
+            cells.push_back(std::move(lower));
+            cells.push_back(std::move(upper));
+        }
+        for (size_t t = 0; t < coveredSolid.size(); ++t) {
+            if (!(coveredSolid[t] > 0)) continue;
+            const int i = static_cast<int>(t % R), j = static_cast<int>(t / R);
+            const double fraction =
+                std::clamp(coveredSolid[t] / weights->solidAngle(face, i, j), 0.0, 1.0);
+            visible[t] = fraction >= 1 - kFullTolerance ? 0 : 1 - fraction;
+            partial[f] += visible[t] > 0;
+        }
+
+        // Phase 2: per leaf region, the union, its totals, then its texels.
+        for (Region& leaf : leaves) {
+            std::vector<Polygon2> contours = unite(leaf.pieces);
             for (const Polygon2& contour : contours) {
                 unionVertices[f] += static_cast<int64_t>(contour.size());
                 addToTotals(contour);

@@ -71,10 +71,6 @@ class BeamTracer {
     std::vector<Sphere> spheres_;
     int quadricSegments_;
     std::vector<std::string> approximations_;
-
-    static std::vector<glm::vec3> gatherTriangles(const Geometry& geometry,
-                                                  const BeamOptions& options,
-                                                  std::vector<std::string>* approximations);
 };
 
 // The outline standing in for a sphere of radius r at `centre` seen from `eye` (outside it):

@@ -34,10 +34,9 @@ double signedSolidAngle(const Polygon2& polygon) {
         // Van Oosterom and Strackee (1983): tan(omega / 2) = [a b c] / (|a||b||c| + (a.b)|c| +
         // (a.c)|b| + (b.c)|a|). The triple product of points on z = 1 is twice the planar
         // area of the triangle, computed from differences to keep thin triangles accurate.
-        const double triple =
-            (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-        const double denominator = la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb +
-                                   glm::dot(b, c) * la;
+        const double triple = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+        const double denominator =
+            la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb + glm::dot(b, c) * la;
         sum += 2 * std::atan2(triple, denominator);
         b = c;
         lb = lc;
@@ -93,8 +92,8 @@ void splitAxis(const Polygon2& in, int axis, double at, Polygon2& below, Polygon
         if (vp >= at) above.push_back(p);
         if ((vp < at && vq > at) || (vp > at && vq < at)) {
             const double t = (at - vp) / (vq - vp);
-            Point2 cut = axis == 0 ? Point2{at, p.y + t * (q.y - p.y)}
-                                   : Point2{p.x + t * (q.x - p.x), at};
+            Point2 cut =
+                axis == 0 ? Point2{at, p.y + t * (q.y - p.y)} : Point2{p.x + t * (q.x - p.x), at};
             below.push_back(cut);
             above.push_back(cut);
         }
@@ -116,16 +115,23 @@ Polygon2 clipRect(const Polygon2& in, double x0, double y0, double x1, double y1
     return current;
 }
 
-void clipPlane3(const std::vector<Vec3>& in, const Vec3& normal, std::vector<Vec3>& out) {
+void clipFrustumSide(const std::vector<Vec3>& in, int side, std::vector<Vec3>& out) {
     out.clear();
     const size_t n = in.size();
     if (n < 3) return;
+    const int axis = side / 2;                  // 0: s, 1: t
+    const double sign = side % 2 ? -1.0 : 1.0;  // which of +w and -w bounds it
+    auto distance = [&](const Vec3& h) { return h.z - sign * h[axis]; };
     for (size_t i = 0; i < n; ++i) {
         const Vec3& p = in[i];
         const Vec3& q = in[(i + 1) % n];
-        const double dp = glm::dot(normal, p), dq = glm::dot(normal, q);
+        const double dp = distance(p), dq = distance(q);
         if (dp >= 0) out.push_back(p);
-        if ((dp >= 0) != (dq >= 0) && dp != 0 && dq != 0) out.push_back(p + (dp / (dp - dq)) * (q - p));
+        if ((dp >= 0) != (dq >= 0) && dp != 0 && dq != 0) {
+            Vec3 cut = p + (dp / (dp - dq)) * (q - p);
+            cut[axis] = sign * cut.z;
+            out.push_back(cut);
+        }
     }
     if (out.size() < 3) out.clear();
 }

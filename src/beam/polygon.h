@@ -49,8 +49,12 @@ void splitAxis(const Polygon2& in, int axis, double at, Polygon2& below, Polygon
 // Clips to the rectangle [x0, x1] x [y0, y1] (four splitAxis cuts).
 Polygon2 clipRect(const Polygon2& in, double x0, double y0, double x1, double y1);
 
-// Sutherland-Hodgman in 3D: the part of a polygon (points relative to the eye) where
-// dot(normal, p) >= 0.
-void clipPlane3(const std::vector<Vec3>& in, const Vec3& normal, std::vector<Vec3>& out);
+// Sutherland-Hodgman against one side of a cube face's frustum, in homogeneous face
+// coordinates h = (dot(sAxis, p), dot(tAxis, p), dot(forward, p)) = (s, t, w) of points p
+// relative to the eye. Side 0 keeps s <= w, 1 keeps -s <= w, 2 keeps t <= w, 3 keeps -t <= w.
+// A point created on the side is put on it exactly (s = w, ...), so that it projects exactly
+// onto the face's edge: interpolating between far vertices to a point near the eye would
+// otherwise leave it off the edge by the rounding of the far coordinates over the small w.
+void clipFrustumSide(const std::vector<Vec3>& in, int side, std::vector<Vec3>& out);
 
 }  // namespace pbrt::beam

@@ -1,7 +1,9 @@
 #include "beam/triangle_bvh.h"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
+#include <stdexcept>
 
 #include <glm/common.hpp>
 
@@ -12,10 +14,13 @@ constexpr uint32_t kLeafSize = 4;
 }
 
 TriangleBvh::TriangleBvh(const std::vector<glm::vec3>& positions) {
+    if (positions.size() / 3 > std::numeric_limits<uint32_t>::max())
+        throw std::length_error("exact_visibility: more than 2^32 - 1 triangles");
     const uint32_t n = static_cast<uint32_t>(positions.size() / 3);
     std::vector<glm::vec3> centroids(n), lower(n), upper(n);
     for (uint32_t k = 0; k < n; ++k) {
-        const glm::vec3 &a = positions[3 * k], &b = positions[3 * k + 1], &c = positions[3 * k + 2];
+        const size_t first = 3 * static_cast<size_t>(k);
+        const glm::vec3 &a = positions[first], &b = positions[first + 1], &c = positions[first + 2];
         lower[k] = glm::min(a, glm::min(b, c));
         upper[k] = glm::max(a, glm::max(b, c));
         centroids[k] = (lower[k] + upper[k]) * 0.5f;
@@ -42,7 +47,9 @@ uint32_t TriangleBvh::build(uint32_t begin, uint32_t end, const std::vector<glm:
     nodes_[index].lower = lo;
     nodes_[index].upper = hi;
     const glm::vec3 extent = chi - clo;
-    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                     : extent.y >= extent.z                       ? 1
+                                                                  : 2;
     if (end - begin <= kLeafSize || extent[axis] == 0) {
         nodes_[index].first = begin;
         nodes_[index].count = end - begin;
@@ -50,10 +57,9 @@ uint32_t TriangleBvh::build(uint32_t begin, uint32_t end, const std::vector<glm:
     }
     // Median split on the longest centroid axis.
     const uint32_t middle = begin + (end - begin) / 2;
-    std::nth_element(triangles_.begin() + begin, triangles_.begin() + middle,
-                     triangles_.begin() + end, [&](uint32_t a, uint32_t b) {
-                         return centroids[a][axis] < centroids[b][axis];
-                     });
+    std::nth_element(
+        triangles_.begin() + begin, triangles_.begin() + middle, triangles_.begin() + end,
+        [&](uint32_t a, uint32_t b) { return centroids[a][axis] < centroids[b][axis]; });
     const uint32_t left = build(begin, middle, centroids, lower, upper);
     const uint32_t right = build(middle, end, centroids, lower, upper);
     nodes_[index].first = left;

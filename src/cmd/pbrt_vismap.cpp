@@ -442,7 +442,7 @@ VertexResults loadVertexResults(const std::string& scenePath, int shape, const s
             ++missing;
             continue;
         }
-        r.fractions[v] = pbrt::visibleFractions(pbrt::readVismapFile(path));
+        r.fractions[v] = pbrt::recordedOrSummedFractions(pbrt::readVismapFile(path));
     }
     if (missing == n) throw std::runtime_error("no vismap files " + base + " (base.<vertex>.ext)");
     if (missing > 0)

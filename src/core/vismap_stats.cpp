@@ -131,4 +131,12 @@ VisibleFractions visibleFractions(const Vismap& map) {
     return {};
 }
 
+VisibleFractions recordedOrSummedFractions(const Vismap& map) {
+    const VismapHeader& h = map.header;
+    if (h.texelEncoding == VismapTexelEncoding::CoverageFloat && std::isfinite(h.exactVisible) &&
+        std::isfinite(h.exactCosineWeighted))
+        return {h.exactVisible, h.exactCosineWeighted};
+    return visibleFractions(map);
+}
+
 }  // namespace pbrt

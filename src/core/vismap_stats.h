@@ -19,5 +19,10 @@ struct VisibleFractions {
 };
 
 VisibleFractions visibleFractions(const Vismap& map);
+// The exact fractions a coverage map records in its header (exact_visibility writes them) where
+// both are given; otherwise visibleFractions. For per-vertex values (ply, render): a coverage
+// map's cosine-weighted fraction summed from its texels carries the cosine's variation within
+// each texel, the header's does not.
+VisibleFractions recordedOrSummedFractions(const Vismap& map);
 
 }  // namespace pbrt

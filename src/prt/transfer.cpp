@@ -52,13 +52,14 @@ std::vector<double> shTransferFromVismap(const Vismap& map, int order) {
         const CubeFace face = *cubeFaceFromIndex(f);
         const TexelRange range = localTexelRange(face, r);
         const std::vector<double>& cosine = weights->cosineWeights(face);
-        const std::vector<uint8_t>& texels = map.faces[f];
         for (int j = range.j0; j < range.j1; ++j)
             for (int i = range.i0; i < range.i1; ++i) {
                 const size_t t = static_cast<size_t>(texelIndex(i, j, r));
-                if (!texels[t]) continue;
+                // 0 or 1, or a coverage map's visible fraction of the texel.
+                const double visible = vismapTexelValue(map, f, t);
+                if (visible == 0) continue;
                 shEvaluate(order, frame->texelDirection(face, i, j, r), y.data());
-                const double w = cosine[t];
+                const double w = visible * cosine[t];
                 for (int k = 0; k < count; ++k) transfer[k] += w * y[k];
             }
     }
@@ -85,17 +86,17 @@ std::vector<double> haarTransferFromVismap(const Vismap& map, const glm::dvec3& 
     for (int f = 0; f < kCubeFaceCount; ++f) {
         const CubeFace face = *cubeFaceFromIndex(f);
         double* block = transfer.data() + f * perFace;
-        const std::vector<uint8_t>& texels = map.faces[f];
         for (int j = 0; j < r; ++j)
             for (int i = 0; i < r; ++i) {
                 const size_t t = static_cast<size_t>(texelIndex(i, j, r));
-                if (!texels[t]) continue;
+                const double visible = vismapTexelValue(map, f, t);
+                if (visible == 0) continue;
                 const glm::dvec3 d = glm::normalize(texelCenterDirection(face, i, j, r));
                 const double cosine = glm::dot(n, d);
                 if (!(cosine > 0)) continue;
                 const double solid =
                     weights ? weights->solidAngle(face, i, j) : texelSolidAngle(i, j, r);
-                block[t] = cosine * solid / M_PI;
+                block[t] = visible * cosine * solid / M_PI;
             }
         haar2D(block, r);
     }

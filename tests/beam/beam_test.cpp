@@ -34,9 +34,9 @@ double solidAngle3(const std::vector<Vec3>& p) {
     for (size_t k = 1; k + 1 < p.size(); ++k) {
         const Vec3 &a = p[0], &b = p[k], &c = p[k + 1];
         const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
-        sum += 2 * std::atan2(glm::dot(a, glm::cross(b, c)),
-                              la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb +
-                                  glm::dot(b, c) * la);
+        sum += 2 * std::atan2(glm::dot(a, glm::cross(b, c)), la * lb * lc + glm::dot(a, b) * lc +
+                                                                 glm::dot(a, c) * lb +
+                                                                 glm::dot(b, c) * la);
     }
     return std::abs(sum);
 }
@@ -59,8 +59,8 @@ TriangleMesh meshOf(const std::vector<Vec3>& points, const std::vector<uint32_t>
 }
 
 HemicubeFrame localFrame(const Vec3& origin, double spin) {
-    HemicubeFrame f = *HemicubeFrame::fromView(origin, Vec3(0, 0, 1),
-                                               Vec3(std::cos(spin), std::sin(spin), 0));
+    HemicubeFrame f =
+        *HemicubeFrame::fromView(origin, Vec3(0, 0, 1), Vec3(std::cos(spin), std::sin(spin), 0));
     return f;
 }
 
@@ -131,8 +131,7 @@ TEST(BeamPolygon, SplittingKeepsEveryIntegral) {
         Polygon2 below, above;
         splitAxis(p, trial % 2, at, below, above);
         EXPECT_NEAR(signedArea(below) + signedArea(above), signedArea(p), 1e-15);
-        EXPECT_NEAR(signedSolidAngle(below) + signedSolidAngle(above), signedSolidAngle(p),
-                    1e-15);
+        EXPECT_NEAR(signedSolidAngle(below) + signedSolidAngle(above), signedSolidAngle(p), 1e-15);
         const Vec3 axis = glm::normalize(Vec3(u(rng), u(rng), 2));
         EXPECT_NEAR(signedProjectedSolidAngle(below, axis) + signedProjectedSolidAngle(above, axis),
                     signedProjectedSolidAngle(p, axis), 1e-15);
@@ -175,8 +174,9 @@ TEST(BeamTracer, OverlapsCountOnce) {
     Geometry g;
     g.meshes.push_back(meshOf({{-0.5, -0.5, h}, {0.5, -0.5, h}, {0.5, 0.5, h}, {-0.5, 0.5, h}},
                               {0, 1, 2, 0, 2, 3, 0, 2, 1}));  // a two-sided copy of a triangle
-    g.meshes.push_back(meshOf({{0, -0.5, 2 * h}, {1, -0.5, 2 * h}, {1, 0.5, 2 * h}, {0, 0.5, 2 * h}},
-                              {0, 1, 2, 0, 2, 3}));
+    g.meshes.push_back(
+        meshOf({{0, -0.5, 2 * h}, {1, -0.5, 2 * h}, {1, 0.5, 2 * h}, {0, 0.5, 2 * h}},
+               {0, 1, 2, 0, 2, 3}));
     BeamTracer tracer(g, {});
     // The union, seen from the origin: the near square plus the part of the far one (which
     // projects to x in [0, 0.5], y in [-0.25, 0.25] at h) outside it: nothing. So just the near.
@@ -250,8 +250,12 @@ TEST(BeamTracer, ClosedFormsAtAnyResolution) {
     for (double degrees : {60.0, 120.0}) {
         const double b = degrees * kPi / 180, s = std::sin(b / 2), c = std::cos(b / 2);
         Geometry g;
-        g.meshes.push_back(meshOf({{0, -L, 0}, {0, L, 0}, {s * L, L, c * L}, {s * L, -L, c * L},
-                                   {-s * L, L, c * L}, {-s * L, -L, c * L}},
+        g.meshes.push_back(meshOf({{0, -L, 0},
+                                   {0, L, 0},
+                                   {s * L, L, c * L},
+                                   {s * L, -L, c * L},
+                                   {-s * L, L, c * L},
+                                   {-s * L, -L, c * L}},
                                   {0, 1, 2, 0, 2, 3, 1, 0, 5, 1, 5, 4}));
         cases.push_back({"v-groove", g, Vec3(0, 0, 1.0 / 1024), reference::vGroove(b), 1e-7});
     }
@@ -281,15 +285,16 @@ TEST(BeamTracer, InsideASphereSeesNothingAndEdgeOnTrianglesNothing) {
     q.zMin = -2;
     q.zMax = 2;
     g.quadrics.push_back(q);
-    ExactHemicube inside = BeamTracer(g, {}).trace(localFrame(Vec3(0.5, 0, 0), 0), 8, Vec3(0, 0, 1));
+    ExactHemicube inside =
+        BeamTracer(g, {}).trace(localFrame(Vec3(0.5, 0, 0), 0), 8, Vec3(0, 0, 1));
     EXPECT_EQ(inside.visibleFraction, 0);
     EXPECT_EQ(inside.cosineWeightedVisible, 0);
     for (const auto& face : inside.visible)
         for (double v : face) EXPECT_EQ(v, 0);
     // A fan of triangles around the eye in a plane through it (a mesh vertex's own ring).
     Geometry fan;
-    fan.meshes.push_back(meshOf({{0, 0, 0}, {1, 0, 0.3}, {0, 1, 0.3}, {-1, 0, -0.3}},
-                                {0, 1, 2, 0, 2, 3}));
+    fan.meshes.push_back(
+        meshOf({{0, 0, 0}, {1, 0, 0.3}, {0, 1, 0.3}, {-1, 0, -0.3}}, {0, 1, 2, 0, 2, 3}));
     ExactHemicube ring = BeamTracer(fan, {}).trace(localFrame(Vec3(0.0), 0), 16, Vec3(0, 0, 1));
     EXPECT_EQ(ring.visibleFraction, 1);
     EXPECT_EQ(ring.cosineWeightedVisible, 1);
@@ -302,17 +307,91 @@ TEST(BeamTracer, GlobalFramesCoverTheSphere) {
     std::vector<Vec3> p = {{-s, -s, -s}, {s, -s, -s}, {s, s, -s}, {-s, s, -s},
                            {-s, -s, s},  {s, -s, s},  {s, s, s},  {-s, s, s}};
     // Five faces: all but +z.
-    g.meshes.push_back(meshOf(p, {0, 1, 2, 0, 2, 3, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5,
-                                  2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7}));
+    g.meshes.push_back(meshOf(p, {0, 1, 2, 0, 2, 3, 0, 1, 5, 0, 5, 4, 1, 2, 6,
+                                  1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7}));
     BeamTracer tracer(g, {});
     HemicubeFrame frame = *HemicubeFrame::global(Vec3(0.1, -0.2, 0.05));
     for (int R : {2, 16}) {
         ExactHemicube h = tracer.trace(frame, R, Vec3(0, 0, 1));
-        const std::vector<Vec3> top = {Vec3(-s, -s, s) - frame.origin, Vec3(s, -s, s) - frame.origin,
-                                       Vec3(s, s, s) - frame.origin, Vec3(-s, s, s) - frame.origin};
+        const std::vector<Vec3> top = {Vec3(-s, -s, s) - frame.origin,
+                                       Vec3(s, -s, s) - frame.origin, Vec3(s, s, s) - frame.origin,
+                                       Vec3(-s, s, s) - frame.origin};
         EXPECT_NEAR(h.visibleFraction, solidAngle3(top) / (4 * kPi), 1e-13);
         EXPECT_NEAR(h.cosineWeightedVisible, lambert3(top, Vec3(0, 0, 1)) / kPi, 1e-13);
         EXPECT_NEAR(sumOfTexels(h, false), solidAngle3(top) / (4 * kPi), 1e-12);
+    }
+}
+
+// A random soup of triangles (overlapping, crossing the horizon and the faces' edges, some
+// far, some small): the exact totals do not depend on the resolution or on the frame's spin
+// about the normal, nor on duplicating the soup with reversed winding; the texels sum to the
+// totals; every texel lies in [0, 1].
+TEST(BeamTracer, RandomSoupsKeepTheirInvariants) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int trial = 0; trial < 4; ++trial) {
+        std::vector<Vec3> points;
+        std::vector<uint32_t> indices;
+        for (int k = 0; k < 60; ++k) {
+            const Vec3 centre(3 * u(rng), 3 * u(rng), 2 * u(rng) + 0.5);
+            const double size = k % 10 == 0 ? 1e-3 : 0.8 * (u(rng) + 1.2);
+            const double far = k % 15 == 0 ? 1e4 : 1;
+            for (int v = 0; v < 3; ++v) {
+                points.push_back(far * (centre + size * Vec3(u(rng), u(rng), u(rng))));
+                indices.push_back(static_cast<uint32_t>(points.size() - 1));
+            }
+        }
+        Geometry once, twice;
+        once.meshes.push_back(meshOf(points, indices));
+        twice = once;
+        std::vector<uint32_t> reversed(indices.rbegin(), indices.rend());
+        twice.meshes.push_back(meshOf(points, reversed));
+        const BeamTracer a(once, {}), b(twice, {});
+        const Vec3 eye(0.1 * u(rng), 0.1 * u(rng), 0);
+        const ExactHemicube reference = a.trace(localFrame(eye, 0), 16, Vec3(0, 0, 1));
+        EXPECT_GT(reference.partialTexels, 0);
+        EXPECT_LT(reference.visibleFraction, 1);
+        for (int R : {2, 8, 30, 64}) {
+            for (double spin : {0.0, 0.37, 1.3}) {
+                for (const BeamTracer* tracer : {&a, &b}) {
+                    const ExactHemicube h = tracer->trace(localFrame(eye, spin), R, Vec3(0, 0, 1));
+                    EXPECT_NEAR(h.visibleFraction, reference.visibleFraction, 1e-12) << R;
+                    EXPECT_NEAR(h.cosineWeightedVisible, reference.cosineWeightedVisible, 1e-12)
+                        << R;
+                    EXPECT_NEAR(sumOfTexels(h, false), h.visibleFraction, 1e-12) << R;
+                    for (const auto& face : h.visible)
+                        for (double v : face) {
+                            EXPECT_GE(v, 0);
+                            EXPECT_LE(v, 1);
+                        }
+                }
+            }
+        }
+    }
+}
+
+// Hard cases stay stable: a large triangle 1e-9 above the eye (almost a hemisphere of it), a
+// sliver seen nearly edge-on, and the same scene scaled by 2^-40 and 2^40.
+TEST(BeamTracer, NearAndGrazingOccludersAndScale) {
+    const std::vector<Vec3> near = {{-5, -4, 1e-9}, {6, -3, 1e-9}, {0.5, 7, 1e-9}};
+    const std::vector<Vec3> sliver = {{2, -1, 1e-7}, {2, 1, 1e-7}, {2.5, 0, 2e-7}};
+    for (double scale : {1.0, std::ldexp(1.0, -40), std::ldexp(1.0, 40)}) {
+        auto scaled = [scale](std::vector<Vec3> p) {
+            for (Vec3& v : p) v *= scale;
+            return p;
+        };
+        for (const auto& tri : {near, sliver}) {
+            Geometry g;
+            g.meshes.push_back(meshOf(scaled(tri), {0, 1, 2}));
+            // The reference from the float positions the mesh holds.
+            std::vector<Vec3> stored;
+            for (const glm::vec3& p : g.meshes[0].positions) stored.emplace_back(p);
+            const ExactHemicube h =
+                BeamTracer(g, {}).trace(localFrame(Vec3(0.0), 0.2), 32, Vec3(0, 0, 1));
+            const double solid = solidAngle3(stored);
+            EXPECT_NEAR(h.visibleFraction, 1 - solid / (2 * kPi), 1e-12 + 1e-12 * solid);
+            EXPECT_NEAR(h.cosineWeightedVisible, 1 - lambert3(stored, Vec3(0, 0, 1)) / kPi, 1e-12);
+        }
     }
 }
 

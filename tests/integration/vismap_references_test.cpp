@@ -1047,10 +1047,10 @@ TEST(VismapExact, ClosedFormsFromTheFiles) {
                              " Shape \"sphere\" \"float radius\" 0.5 AttributeEnd\n",
                          reference::sphereAbove(0.5, d), 1e-12});
     const double L = 65536;
-    cases.push_back({"low wall",
-                     quadShape(Vec3(1, -L, -0.75), Vec3(1, L, -0.75), Vec3(1, L, 0.75),
-                               Vec3(1, -L, 0.75)),
-                     reference::lowWall(1, 0.75), 1e-9});
+    cases.push_back(
+        {"low wall",
+         quadShape(Vec3(1, -L, -0.75), Vec3(1, L, -0.75), Vec3(1, L, 0.75), Vec3(1, -L, 0.75)),
+         reference::lowWall(1, 0.75), 1e-9});
     for (int R : {2, 10, 64}) {
         for (const Case& c : cases) {
             SCOPED_TRACE(c.name + " R " + std::to_string(R));
@@ -1092,7 +1092,8 @@ TEST_P(VismapExactCrossCheck, PointSampledMapsLieWithinTheBoundaryBound) {
     for (const char* camera : {"hemicube_camera", "hemicube_camera_global"}) {
         for (int R : {16, 48}) {
             SCOPED_TRACE(std::string(camera) + " R " + std::to_string(R));
-            std::string dirExact = freshDirectory("exact_cross"), dirPoint = freshDirectory("point");
+            std::string dirExact = freshDirectory("exact_cross"),
+                        dirPoint = freshDirectory("point");
             renderScene(exactScene(camera, R, preamble, clutter(1)), dirExact);
             Rendered point =
                 renderScene(hemicubeScene(accel(), camera, R, preamble, clutter(1)), dirPoint);
@@ -1123,10 +1124,11 @@ TEST_P(VismapExactCrossCheck, PointSampledMapsLieWithinTheBoundaryBound) {
                             }
                         }
                 }
-                std::printf("[ exact    ] %-10s %-22s R=%-3d frame %zu: %lld decided texels, "
-                            "%lld differ; %lld partly covered\n",
-                            accel().c_str(), camera, R, k, static_cast<long long>(decided),
-                            static_cast<long long>(wrong), static_cast<long long>(partial));
+                std::printf(
+                    "[ exact    ] %-10s %-22s R=%-3d frame %zu: %lld decided texels, "
+                    "%lld differ; %lld partly covered\n",
+                    accel().c_str(), camera, R, k, static_cast<long long>(decided),
+                    static_cast<long long>(wrong), static_cast<long long>(partial));
                 // Rays decide every such texel; rasterization may misplace a handful next to
                 // the sphere, which it draws from its tessellation.
                 if (accel() == "gl")

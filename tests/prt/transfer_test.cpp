@@ -77,6 +77,31 @@ TEST(TransferTest, BlockedTopFaceGivesTheCosineFraction) {
     for (double t : shTransferFromVismap(closed, 3)) EXPECT_EQ(t, 0.0);
 }
 
+// A coverage map (exact_visibility's) weights each texel by its visible fraction: random
+// fractions give the fraction-weighted sum of the binary transfers of single texels, and the
+// transfer is linear in them (half of every texel is half the open hemicube's).
+TEST(TransferTest, CoverageMapsWeightTexelsByTheirVisibleFraction) {
+    const int r = 8;
+    const glm::dvec3 view(0.2, 0.3, 0.9), up(1, 0, 0);
+    Vismap open = localMap(r, view, up);
+    Vismap half = makeCoverageVismap(VismapFrameType::Local, r, r, 0.5f);
+    half.header = open.header;
+    half.header.texelEncoding = VismapTexelEncoding::CoverageFloat;
+    vismapClearBelowHorizon(half);
+    const std::vector<double> full = shTransferFromVismap(open, 4);
+    const std::vector<double> halved = shTransferFromVismap(half, 4);
+    ASSERT_EQ(full.size(), halved.size());
+    for (size_t k = 0; k < full.size(); ++k) EXPECT_NEAR(halved[k], 0.5 * full[k], 1e-15);
+    // One texel at fraction 0.3 on +Z: 0.3 of that texel's binary transfer.
+    Vismap one = makeCoverageVismap(VismapFrameType::Local, r, r, 0.0f);
+    one.header = half.header;
+    one.coverage[cubeFaceIndex(CubeFace::PosZ)][texelIndex(2, 5, r)] = 0.3f;
+    Vismap binary = localMap(r, view, up, 0);
+    binary.faces[cubeFaceIndex(CubeFace::PosZ)][texelIndex(2, 5, r)] = 1;
+    const std::vector<double> a = shTransferFromVismap(one, 3), b = shTransferFromVismap(binary, 3);
+    for (size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], double(0.3f) * b[k], 1e-15);
+}
+
 // A linear environment L(w) = 1 + a . w is exactly order 2; over an open hemisphere about n the
 // irradiance over pi is 1 + (2/3) a . n. The transfer evaluates Y at texel centres, so this
 // holds to the cube's discretization (1e-3 at R = 64).

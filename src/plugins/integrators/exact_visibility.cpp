@@ -6,12 +6,16 @@
 // the frame's exact solid-angle and cosine-weighted visible fractions in its header; use it
 // with a 1x1 hemicube_sampler and film_noop. Parameters: see info() below (the table is the
 // only source).
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <mutex>
 
 #include "beam/beam_tracer.h"
+#include "core/hemicube.h"
 #include "core/image_io.h"
+#include "core/memory.h"
+#include "core/parallel.h"
 #include "core/plugin.h"
 #include "core/scene.h"
 #include "core/stats.h"
@@ -68,6 +72,17 @@ class ExactVisibility final : public SurfaceIntegrator {
         std::string problem = validateHemicubeResolution(nx);
         if (!problem.empty()) params.fail("xresolution", "exact_visibility: " + problem);
         s.resolution = nx;
+        s.global = context.partnerProvides(PluginCategory::Camera, "hemicube-global");
+        // Per frame in flight: each face's visible fractions and covered solid angles (doubles),
+        // the coverage map (floats) and its binary view; and the shared weight table.
+        const int inFlight = std::max(1, threadCount());
+        const uint64_t perFrame = (s.global ? 6u : 5u) * uint64_t(nx) * uint64_t(nx) *
+                                  (2 * sizeof(double) + sizeof(float) + 1);
+        const std::string memory = memoryProblem(
+            "exact_visibility at " + std::to_string(nx) + " texels per face side with " +
+                std::to_string(inFlight) + " frame(s) in flight",
+            hemicubeWeightsBytes(nx) + perFrame * static_cast<uint64_t>(inFlight));
+        if (!memory.empty()) params.fail("xresolution", memory);
         s.filename = params.getString("filename");
         if (s.filename.empty()) params.fail("filename", "'string filename' must not be empty");
         const int segments = params.getInt("quadricsegments");
@@ -75,7 +90,6 @@ class ExactVisibility final : public SurfaceIntegrator {
             params.fail("quadricsegments",
                         "'integer quadricsegments' must be between 8 and 1048576");
         s.beam.quadricSegments = segments;
-        s.global = context.partnerProvides(PluginCategory::Camera, "hemicube-global");
         return std::make_unique<ExactVisibility>(std::move(s), context.diagnostics);
     }
 
