@@ -17,12 +17,16 @@ namespace {
 
 constexpr double kTwoPi = 2 * M_PI;
 
-// Triangles whose plane passes this close to the eye (relative to their size and distance) are
-// seen edge-on: they cover no solid angle, and projecting them would divide by nearly zero.
-// The triangles around a mesh vertex, which contain the eye exactly, are among them.
+// Triangles whose plane passes this close to the eye (relative to their distance) are seen
+// edge-on: they cover no solid angle, and projecting them would divide by nearly zero. The ring
+// of triangles around a mesh vertex is among them when the eye is the vertex itself
+// (normaloffset 0); with the sequence renderer's default offset the ring lies below the horizon
+// or is clipped by it.
 constexpr double kEdgeOnTolerance = 1e-12;
 
-// A region whose union area is within this fraction of its own is wholly covered.
+// A region whose covered area falls short of its own by at most this (in texels^2, whatever
+// the region's size) is wholly covered; a texel covered to within this fraction is covered.
+// Larger regions are halved until the rounding of their areas is below it.
 constexpr double kFullTolerance = 1e-12;
 
 std::string describe(const Quadric& q) {
@@ -63,7 +67,9 @@ Polygon2 rect(double x0, double y0, double x1, double y1) {
     return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
 }
 
-// A rectangle of texels [i0, i1) x [j0, j1) and the polygons (texel units) inside it.
+// A rectangle of texels [i0, i1) x [j0, j1) and the polygons (texel units) inside it: before
+// the union, convex pieces of the projected occluders (they may overlap); after it, pieces of
+// the union's contours, outer boundaries and holes (they do not).
 struct Region {
     std::vector<Polygon2> pieces;
     int i0, i1, j0, j1;
@@ -167,7 +173,7 @@ BeamTracer::BeamTracer(const Geometry& geometry, const BeamOptions& options)
             outline[k] = transformPoint(q.objectToWorld,
                                         Vec3(r * std::cos(phi), r * std::sin(phi), q.height));
         }
-        polygons_.push_back(std::move(outline));
+        diskOutlines_.push_back(std::move(outline));
     }
     for (const TriangleMesh& mesh : geometry.meshes) {
         if (mesh.analytic >= 0 && static_cast<size_t>(mesh.analytic) < exact.size() &&
@@ -200,7 +206,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         }
     // Outlines relative to the eye: the disks' and, from here, the spheres'.
     std::vector<std::vector<Vec3>> outlines;
-    for (const std::vector<Vec3>& polygon : polygons_) {
+    for (const std::vector<Vec3>& polygon : diskOutlines_) {
         std::vector<Vec3> relative(polygon.size());
         for (size_t k = 0; k < polygon.size(); ++k) relative[k] = polygon[k] - eye;
         outlines.push_back(std::move(relative));
@@ -209,12 +215,18 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         std::vector<Vec3> outline = sphereOutline(s.centre, s.radius, eye, quadricSegments_);
         if (outline.empty())
             throw std::runtime_error(
-                "exact_visibility: a vertex lies within 1e-9 of a sphere's surface, where its "
-                "outline is no polygon");
+                "exact_visibility: the eye at (" + std::to_string(eye.x) + ", " +
+                std::to_string(eye.y) + ", " + std::to_string(eye.z) +
+                ") is on the surface of a sphere (its cone of directions is a half-space to "
+                "1e-9 rad), where the outline is no polygon");
         outlines.push_back(std::move(outline));
     }
 
-    const Vec3 axisInFrame = frame.local ? Vec3(0, 0, 1) : frame.toFrame(glm::normalize(view));
+    const double viewLength = glm::length(view);
+    if (!frame.local && !(viewLength > 0 && std::isfinite(viewLength)))
+        throw std::invalid_argument(
+            "exact_visibility: a global frame's view is zero or not finite");
+    const Vec3 axisInFrame = frame.local ? Vec3(0, 0, 1) : frame.toFrame(view / viewLength);
     // Integer coordinates: texel units times 2^bits, at most 2^61 (Clipper takes 2^62 - 1).
     int bits = 61;
     while ((int64_t(1) << (61 - bits)) < R) --bits;
@@ -326,7 +338,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             const double full = double(region.i1 - region.i0) * (region.j1 - region.j0);
             bool covered = false;
             for (const Polygon2& p : region.pieces)
-                if (signedArea(p) >= full * (1 - kFullTolerance)) {
+                if (full - signedArea(p) <= kFullTolerance) {  // one convex piece covers it
                     covered = true;
                     break;
                 }
@@ -349,21 +361,32 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         // The union of a region's pieces (Clipper), as outer contours and holes.
         ClipperLib::Paths paths, united;
         auto unite = [&](std::vector<Polygon2>& pieces) {
-            if (pieces.size() == 1) return std::move(pieces);
+            if (pieces.size() <= 1) return std::move(pieces);
             paths.clear();
+            double inputArea = 0;
             for (const Polygon2& piece : pieces) {
                 ClipperLib::Path path;
                 path.reserve(piece.size());
                 for (const Point2& p : piece)
                     path.emplace_back(static_cast<ClipperLib::cInt>(std::llround(p.x * toInteger)),
                                       static_cast<ClipperLib::cInt>(std::llround(p.y * toInteger)));
+                inputArea += std::abs(ClipperLib::Area(path));
                 paths.push_back(std::move(path));
             }
             ClipperLib::Clipper clipper;
             clipper.AddPaths(paths, ClipperLib::ptSubject, true);
             united.clear();
-            clipper.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero,
-                            ClipperLib::pftNonZero);
+            // Clipper returns false both when it has nothing to do (no edge that is not
+            // horizontal: pieces that rounding to its grid flattened) and when it failed (it
+            // catches its own exceptions: an allocation, an intersection step). The first is an
+            // empty union; the second would leave a region uncovered, a wrong map: stop.
+            if (!clipper.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero,
+                                 ClipperLib::pftNonZero)) {
+                if (inputArea == 0) return std::vector<Polygon2>{};
+                throw std::runtime_error("exact_visibility: the union of " +
+                                         std::to_string(pieces.size()) +
+                                         " polygons failed on face " + cubeFaceName(face));
+            }
             std::vector<Polygon2> contours;
             contours.reserve(united.size());
             for (const ClipperLib::Path& path : united) {
@@ -382,12 +405,13 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         while (!cells.empty()) {
             Cell cell = std::move(cells.back());
             cells.pop_back();
+            if (cell.pieces.empty()) continue;
             const int64_t t = texelIndex(static_cast<int>(std::floor(cell.x0)),
                                          static_cast<int>(std::floor(cell.y0)), R);
             const double width = cell.x1 - cell.x0, height = cell.y1 - cell.y0;
             bool covered = false;
             for (const Polygon2& p : cell.pieces)
-                if (signedArea(p) >= width * height * (1 - kFullTolerance)) {
+                if (width * height - signedArea(p) <= kFullTolerance) {
                     covered = true;
                     break;
                 }
@@ -443,7 +467,8 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
                 for (const Polygon2& p : region.pieces) area += signedArea(p);
                 const double full = double(region.i1 - region.i0) * (region.j1 - region.j0);
                 if (!(area > 0)) continue;
-                if (area >= full * (1 - kFullTolerance)) {
+                // The union's contours do not overlap: their areas add up to the covered area.
+                if (full - area <= kFullTolerance) {
                     for (int j = region.j0; j < region.j1; ++j)
                         for (int i = region.i0; i < region.i1; ++i)
                             visible[texelIndex(i, j, R)] = 0;
@@ -455,8 +480,10 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
                         solid += signedSolidAngle(faceCoordinates(p));
                     const double coveredFraction = std::clamp(
                         solid / weights->solidAngle(face, region.i0, region.j0), 0.0, 1.0);
-                    visible[texelIndex(region.i0, region.j0, R)] = 1 - coveredFraction;
-                    partial[f] += coveredFraction > 0 && coveredFraction < 1;
+                    const double v =
+                        coveredFraction >= 1 - kFullTolerance ? 0 : 1 - coveredFraction;
+                    visible[texelIndex(region.i0, region.j0, R)] = v;
+                    partial[f] += v > 0 && v < 1;
                     continue;
                 }
                 splitRegion(region, stack);
@@ -473,6 +500,8 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         out.unionVertices += unionVertices[f];
         out.partialTexels += partial[f];
     }
+    if (!std::isfinite(solid) || !std::isfinite(cosine))
+        throw std::runtime_error("exact_visibility: the frame's covered solid angle is not finite");
     const double sphere = frame.local ? kTwoPi : 2 * kTwoPi;
     out.visibleFraction = std::clamp(1 - solid / sphere, 0.0, 1.0);
     out.cosineWeightedVisible = std::clamp(1 - cosine / M_PI, 0.0, 1.0);

@@ -5,10 +5,10 @@
 // local frame) come from a BVH; each is clipped to the frustum in 3D and centrally projected
 // onto the face plane (an exact map: straight edges stay straight), where it is a polygon in
 // texel units. Binary visibility needs no depth order, only the union of these polygons, which
-// Clipper computes (integer coordinates at 2^-k of a texel, k >= 48, so its rounding is
-// far below a double's at the face's scale). The union is then cut along texel lines by
-// recursive halving, and each texel's piece is integrated in closed form (polygon.h). The
-// frame's totals are integrated from the union's contours directly.
+// Clipper computes (integer coordinates at 2^-k of a texel, k >= 48, and the vertices it makes
+// computed in doubles at that scale: about a double's spacing at the face's scale). The union is
+// then cut along texel lines by recursive halving, and each texel's piece is integrated in closed
+// form (polygon.h). The frame's totals are integrated from the union's contours directly.
 //
 // Spheres and full disks are kept exact up to their outline, which becomes a regular polygon of
 // `quadricSegments` sides, enlarged so that it keeps the true solid angle (a sphere's cone) or
@@ -67,7 +67,7 @@ class BeamTracer {
     };
     std::vector<glm::vec3> triangles_;  // 3 per triangle, world space
     TriangleBvh bvh_;
-    std::vector<std::vector<Vec3>> polygons_;  // world-space outlines of full disks
+    std::vector<std::vector<Vec3>> diskOutlines_;  // world space
     std::vector<Sphere> spheres_;
     int quadricSegments_;
     std::vector<std::string> approximations_;

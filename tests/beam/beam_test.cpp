@@ -146,7 +146,7 @@ TEST(BeamPolygon, SplittingKeepsEveryIntegral) {
 // A quadrilateral occluder straddling several faces (and the horizon), at every resolution: the
 // frame's totals equal the occluder's own solid angle and Lambert's formula computed in 3D,
 // and summed over the texels the per-texel coverage gives the same.
-TEST(BeamTracer, CoverageOfAPolygonSumsToLambert) {
+TEST(BeamTracer, CoverageOfAPolygonMatchesItsSolidAngleAndLambert) {
     // A planar trapezoid from z = -0.5 to z = 2; above the horizon it is a, b, c, d.
     // Dyadic coordinates: the mesh's float positions hold them exactly.
     const Vec3 a(0.375, -1.25, 0), b(1.75, 0.25, 0), d(-0.625, -0.25, 2);
@@ -184,6 +184,39 @@ TEST(BeamTracer, OverlapsCountOnce) {
     ExactHemicube e = tracer.trace(localFrame(Vec3(0.0), 0.2), 32, Vec3(0, 0, 1));
     EXPECT_NEAR(e.visibleFraction, 1 - solidAngle3(near) / (2 * kPi), 1e-13);
     EXPECT_NEAR(e.cosineWeightedVisible, 1 - lambert3(near, Vec3(0, 0, 1)) / kPi, 1e-13);
+}
+
+// Each texel of the +Z face holds its own piece of a scalene triangle at z = 1: its covered
+// fraction is the solid angle of the triangle clipped to the texel (computed here in 3D) over
+// the core's texel solid angle. A transposed, mirrored or shifted texel index fails this.
+TEST(BeamTracer, EachTexelHoldsItsPieceOfAScaleneTriangle) {
+    // World x, y at z = 1; dyadic, so that the mesh's floats hold them exactly.
+    const Polygon2 triangle = {{-0.6875, -0.3125}, {0.8125, -0.5625}, {0.09375, 0.875}};
+    Geometry g;
+    std::vector<Vec3> points;
+    for (const Point2& p : triangle) points.emplace_back(p.x, p.y, 1);
+    g.meshes.push_back(meshOf(points, {0, 1, 2}));
+    // view +z, up +y: the frame is the world's axes; +Z face direction (sc, -tc, 1).
+    const HemicubeFrame frame = *HemicubeFrame::fromView(Vec3(0.0), Vec3(0, 0, 1), Vec3(0, 1, 0));
+    const int R = 12;
+    const ExactHemicube h = BeamTracer(g, {}).trace(frame, R, Vec3(0, 0, 1));
+    const int top = cubeFaceIndex(CubeFace::PosZ);
+    int partial = 0;
+    for (int j = 0; j < R; ++j)
+        for (int i = 0; i < R; ++i) {
+            const double sc0 = -1 + 2.0 * i / R, sc1 = -1 + 2.0 * (i + 1) / R;
+            const double tc0 = -1 + 2.0 * j / R, tc1 = -1 + 2.0 * (j + 1) / R;
+            // World x = sc, y = -tc.
+            const Polygon2 piece = clipRect(triangle, sc0, -tc1, sc1, -tc0);
+            std::vector<Vec3> lifted;
+            for (const Point2& p : piece) lifted.emplace_back(p.x, p.y, 1);
+            const double want = lifted.size() >= 3
+                                    ? solidAngle3(lifted) / planeRectSolidAngle(sc0, tc0, sc1, tc1)
+                                    : 0.0;
+            EXPECT_NEAR(1 - h.visible[top][texelIndex(i, j, R)], want, 1e-12) << i << "," << j;
+            partial += want > 1e-9 && want < 1 - 1e-9;
+        }
+    EXPECT_GT(partial, 10);
 }
 
 TEST(BeamTracer, TexelsWhollyInsideOrOutsideAreExact) {
@@ -270,7 +303,7 @@ TEST(BeamTracer, ClosedFormsAtAnyResolution) {
             EXPECT_NEAR(e.cosineWeightedVisible, c.want.cosineWeighted, c.tolerance)
                 << c.name << " R " << R;
             EXPECT_NEAR(e.visibleFraction, c.want.unweighted, c.tolerance) << c.name << " R " << R;
-            EXPECT_NEAR(sumOfTexels(e, false), c.want.unweighted, c.tolerance + 1e-7)
+            EXPECT_NEAR(sumOfTexels(e, false), c.want.unweighted, c.tolerance + 1e-12)
                 << c.name << " R " << R;
         }
     }
@@ -319,6 +352,18 @@ TEST(BeamTracer, GlobalFramesCoverTheSphere) {
         EXPECT_NEAR(h.visibleFraction, solidAngle3(top) / (4 * kPi), 1e-13);
         EXPECT_NEAR(h.cosineWeightedVisible, lambert3(top, Vec3(0, 0, 1)) / kPi, 1e-13);
         EXPECT_NEAR(sumOfTexels(h, false), solidAngle3(top) / (4 * kPi), 1e-12);
+        // The cosine about another view (every direction through the opening is within 90
+        // degrees of it), and about one that cuts through the opening (clamped: Lambert's
+        // formula of the part of the opening above the plane normal to the view).
+        const Vec3 tilted = glm::normalize(Vec3(0.2, 0.1, 1));
+        EXPECT_NEAR(tracer.trace(frame, R, tilted).cosineWeightedVisible,
+                    lambert3(top, tilted) / kPi, 1e-13);
+        const Vec3 sideways(1, 0, 0);
+        const Vec3 e = frame.origin;  // the opening's part with x >= e.x
+        const std::vector<Vec3> half = {Vec3(e.x, -s, s) - e, Vec3(s, -s, s) - e, Vec3(s, s, s) - e,
+                                        Vec3(e.x, s, s) - e};
+        EXPECT_NEAR(tracer.trace(frame, R, sideways).cosineWeightedVisible,
+                    lambert3(half, sideways) / kPi, 1e-13);
     }
 }
 
@@ -375,11 +420,13 @@ TEST(BeamTracer, RandomSoupsKeepTheirInvariants) {
 TEST(BeamTracer, NearAndGrazingOccludersAndScale) {
     const std::vector<Vec3> near = {{-5, -4, 1e-9}, {6, -3, 1e-9}, {0.5, 7, 1e-9}};
     const std::vector<Vec3> sliver = {{2, -1, 1e-7}, {2, 1, 1e-7}, {2.5, 0, 2e-7}};
+    std::vector<ExactHemicube> unscaled;
     for (double scale : {1.0, std::ldexp(1.0, -40), std::ldexp(1.0, 40)}) {
         auto scaled = [scale](std::vector<Vec3> p) {
             for (Vec3& v : p) v *= scale;
             return p;
         };
+        int which = 0;
         for (const auto& tri : {near, sliver}) {
             Geometry g;
             g.meshes.push_back(meshOf(scaled(tri), {0, 1, 2}));
@@ -391,7 +438,46 @@ TEST(BeamTracer, NearAndGrazingOccludersAndScale) {
             const double solid = solidAngle3(stored);
             EXPECT_NEAR(h.visibleFraction, 1 - solid / (2 * kPi), 1e-12 + 1e-12 * solid);
             EXPECT_NEAR(h.cosineWeightedVisible, 1 - lambert3(stored, Vec3(0, 0, 1)) / kPi, 1e-12);
+            // A power-of-two scale about the eye changes no bit anywhere.
+            if (scale == 1.0) {
+                unscaled.push_back(h);
+            } else {
+                const ExactHemicube& u = unscaled[which];
+                EXPECT_EQ(h.visibleFraction, u.visibleFraction) << scale;
+                EXPECT_EQ(h.cosineWeightedVisible, u.cosineWeightedVisible) << scale;
+                EXPECT_EQ(h.visible, u.visible) << scale;
+            }
+            ++which;
         }
+    }
+}
+
+// A far, finely tessellated patch crowds one texel with hundreds of disjoint triangles (a
+// 16 x 16 grid of them in a corner of a coarse R = 2 texel): the texel is halved below texel size
+// (some halves empty) and the union equals the sum of the triangles' own solid angles.
+TEST(BeamTracer, CrowdedTexelsAreHalvedBelowATexel) {
+    Geometry g;
+    std::vector<Vec3> points;
+    std::vector<uint32_t> indices;
+    double solid = 0;
+    const double step = 1.0 / 128;  // dyadic: exact in float
+    for (int b = 0; b < 16; ++b)
+        for (int a = 0; a < 16; ++a) {
+            const double x = 0.125 + a * step, y = 0.125 + b * step;
+            const std::vector<Vec3> tri = {
+                {x, y, 1}, {x + 0.75 * step, y, 1}, {x, y + 0.5 * step, 1}};
+            for (const Vec3& p : tri) {
+                points.push_back(p);
+                indices.push_back(static_cast<uint32_t>(points.size() - 1));
+            }
+            solid += solidAngle3(tri);
+        }
+    g.meshes.push_back(meshOf(points, indices));
+    const BeamTracer tracer(g, {});
+    for (int R : {2, 4, 64}) {
+        const ExactHemicube h = tracer.trace(localFrame(Vec3(0.0), 0), R, Vec3(0, 0, 1));
+        EXPECT_NEAR(h.visibleFraction, 1 - solid / (2 * kPi), 1e-14) << R;
+        EXPECT_NEAR(sumOfTexels(h, false), 1 - solid / (2 * kPi), 1e-13) << R;
     }
 }
 

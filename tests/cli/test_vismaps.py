@@ -259,10 +259,15 @@ class ExactVisibility(unittest.TestCase):
                 # The texels hold fractions of solid angle, so the solid-angle fraction summed
                 # from them is the header's exact one (to float rounding).
                 self.assertAlmostEqual(e["visible_fraction"], e["exact_visible_fraction"], places=6)
-                # A 32 x 32 ray-traced map is within a few thousandths of the exact fractions.
-                self.assertLess(abs(traced["cosine_weighted_visible_fraction"] -
-                                    e["exact_cosine_weighted_visible_fraction"]), 0.02)
-                self.assertLess(abs(traced["visible_fraction"] - e["exact_visible_fraction"]), 0.02)
+                # The ray-traced map can differ only in the texels the exact map finds partly
+                # covered, each of solid angle at most (2/R)^2 (and cosine weight at most that
+                # over pi): the boundary-texel bound, from the exact map's own count.
+                bound = e["fractional_texels"] * (2.0 / 32) ** 2
+                self.assertLessEqual(abs(traced["cosine_weighted_visible_fraction"] -
+                                         e["exact_cosine_weighted_visible_fraction"]),
+                                     bound / math.pi + 1e-9)
+                self.assertLessEqual(abs(traced["visible_fraction"] - e["exact_visible_fraction"]),
+                                     bound / (2 * math.pi) + 1e-9)
             self.assertGreater(sum(e["fractional_texels"] for e in stats), 0)
             # diff compares a coverage map with a binary one texel by texel.
             r = run([VISMAP, "diff", os.path.join(tmp, exact[1]),

@@ -1071,8 +1071,10 @@ TEST(VismapExact, ClosedFormsFromTheFiles) {
             EXPECT_NEAR(fromTexels.visible, c.want.unweighted, 1e-6);
             // The texels hold fractions of solid angle: the cosine-weighted fraction summed
             // from them carries the cosine's variation within each texel, and only the
-            // header's is exact.
-            EXPECT_NEAR(fromTexels.cosineWeighted, c.want.cosineWeighted, 4.0 / (R * R));
+            // header's is exact (at R = 2 the bound below would say nothing).
+            if (R > 2) {
+                EXPECT_NEAR(fromTexels.cosineWeighted, c.want.cosineWeighted, 4.0 / (R * R));
+            }
             fs::remove_all(dir);
         }
     }

@@ -77,9 +77,9 @@ TEST(TransferTest, BlockedTopFaceGivesTheCosineFraction) {
     for (double t : shTransferFromVismap(closed, 3)) EXPECT_EQ(t, 0.0);
 }
 
-// A coverage map (exact_visibility's) weights each texel by its visible fraction: random
-// fractions give the fraction-weighted sum of the binary transfers of single texels, and the
-// transfer is linear in them (half of every texel is half the open hemicube's).
+// A coverage map (exact_visibility's) weights each texel by its visible fraction: half of every
+// texel gives half the open hemicube's transfer, and one texel at 0.3 gives 0.3 of that texel's
+// binary transfer; the same for the Haar transfer of a global map.
 TEST(TransferTest, CoverageMapsWeightTexelsByTheirVisibleFraction) {
     const int r = 8;
     const glm::dvec3 view(0.2, 0.3, 0.9), up(1, 0, 0);
@@ -100,6 +100,15 @@ TEST(TransferTest, CoverageMapsWeightTexelsByTheirVisibleFraction) {
     binary.faces[cubeFaceIndex(CubeFace::PosZ)][texelIndex(2, 5, r)] = 1;
     const std::vector<double> a = shTransferFromVismap(one, 3), b = shTransferFromVismap(binary, 3);
     for (size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], double(0.3f) * b[k], 1e-15);
+
+    Vismap openCube = makeVismap(VismapFrameType::Global, r, r, 1);
+    Vismap quarter = makeCoverageVismap(VismapFrameType::Global, r, r, 0.25f);
+    const glm::dvec3 normal(0.3, -0.2, 0.9);
+    const std::vector<double> haarOpen = haarTransferFromVismap(openCube, normal);
+    const std::vector<double> haarQuarter = haarTransferFromVismap(quarter, normal);
+    ASSERT_EQ(haarOpen.size(), haarQuarter.size());
+    for (size_t k = 0; k < haarOpen.size(); ++k)
+        EXPECT_NEAR(haarQuarter[k], 0.25 * haarOpen[k], 1e-15);
 }
 
 // A linear environment L(w) = 1 + a . w is exactly order 2; over an open hemisphere about n the

@@ -7,7 +7,6 @@
 // with a 1x1 hemicube_sampler and film_noop. Parameters: see info() below (the table is the
 // only source).
 #include <algorithm>
-#include <atomic>
 #include <memory>
 #include <mutex>
 
@@ -47,8 +46,9 @@ class ExactVisibility final : public SurfaceIntegrator {
             "Use it as the fast OpenGL integrators: Sampler \"hemicube_sampler\" \"integer "
             "xresolution\" 1 \"integer yresolution\" 1, Film \"film_noop\". The frame is the "
             "camera's (hemicube_camera: the view is the normal, five faces; "
-            "hemicube_camera_global: a cube map in world axes). Triangles seen edge-on (those "
-            "around the vertex itself) cover nothing and are skipped."};
+            "hemicube_camera_global: a cube map in world axes). Triangles seen edge-on cover "
+            "nothing and are skipped (the ring around a vertex, when the eye is the vertex "
+            "itself)."};
         return kInfo;
     }
 
@@ -110,6 +110,8 @@ class ExactVisibility final : public SurfaceIntegrator {
 
     void preprocess(const Scene& scene, const FrameContext& frame) override {
         std::call_once(built_, [&] {
+            // Held for the run: the shared table is kept only while someone holds it.
+            weights_ = sharedHemicubeWeights(settings_.resolution);
             tracer_ = std::make_unique<beam::BeamTracer>(scene.geometry(), settings_.beam);
             for (const std::string& line : tracer_->approximations())
                 diagnostics_.warning(settings_.location, line);
@@ -146,12 +148,14 @@ class ExactVisibility final : public SurfaceIntegrator {
         stats.addFileWritten(path);
         stats.texelsComputed += settings_.global ? globalTexelCount(R) : localTexelCount(R);
         stats.facesRendered += static_cast<int64_t>(exact.visible.size());
+        // Running totals, added and published under one lock so the last write is the largest.
+        std::lock_guard<std::mutex> lock(statsMutex_);
         candidates_ += exact.candidates;
         unionVertices_ += exact.unionVertices;
         partialTexels_ += exact.partialTexels;
-        stats.setValue("exact_candidate_triangles", std::to_string(candidates_.load()));
-        stats.setValue("exact_union_vertices", std::to_string(unionVertices_.load()));
-        stats.setValue("exact_partial_texels", std::to_string(partialTexels_.load()));
+        stats.setValue("exact_candidate_triangles", std::to_string(candidates_));
+        stats.setValue("exact_union_vertices", std::to_string(unionVertices_));
+        stats.setValue("exact_partial_texels", std::to_string(partialTexels_));
     }
 
     void evaluate(const Scene&, const FrameContext&, const SampleBlock& block, const RayBlock&,
@@ -168,8 +172,10 @@ class ExactVisibility final : public SurfaceIntegrator {
     Settings settings_;
     Diagnostics& diagnostics_;
     std::once_flag built_;
+    std::shared_ptr<const HemicubeWeights> weights_;
     std::unique_ptr<beam::BeamTracer> tracer_;
-    std::atomic<int64_t> candidates_{0}, unionVertices_{0}, partialTexels_{0};
+    std::mutex statsMutex_;
+    int64_t candidates_ = 0, unionVertices_ = 0, partialTexels_ = 0;
 };
 
 }  // namespace pbrt
