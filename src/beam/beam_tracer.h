@@ -2,17 +2,18 @@
 // seen from a vertex; and the exact visible fractions of the whole frame.
 //
 // Per face: the triangles that may reach into the face's frustum (and above the horizon of a
-// local frame) come from a BVH; each is clipped to the frustum in 3D and centrally projected
-// onto the face plane (an exact map: straight edges stay straight), where it is a polygon in
-// texel units. Binary visibility needs no depth order, only the union of these polygons, which
-// Clipper computes (integer coordinates at 2^-k of a texel, k >= 48, and the vertices it makes
-// computed in doubles at that scale: about a double's spacing at the face's scale). The union is
-// then cut along texel lines by recursive halving, and each texel's piece is integrated in closed
-// form (polygon.h). The frame's totals are integrated from the union's contours directly.
+// local frame) come from a BVH; each is clipped to the frustum (in homogeneous face
+// coordinates, points cut by a side put on it exactly) and centrally projected onto the face plane
+// (an exact map: straight edges stay straight), where it is a polygon in texel units. Binary
+// visibility needs no depth order, only the union of these polygons, which Clipper computes
+// (integer coordinates at 2^-k of a texel, k >= 48, and the vertices it makes computed in doubles
+// at that scale: about a double's spacing at the face's scale). The union is then cut along texel
+// lines by recursive halving, and each texel's piece is integrated in closed form (polygon.h). The
+// frame's totals are integrated from the unions' contours directly.
 //
 // Spheres and full disks are kept exact up to their outline, which becomes a regular polygon of
 // `quadricSegments` sides, enlarged so that it keeps the true solid angle (a sphere's cone) or
-// the true area (a disk); what is left is of order segments^-4 (docs/exact.md has the figures).
+// the true area (a disk); what is left falls as segments^-4 (docs/exact.md has the figures).
 // Partial spheres and disks, annuli and non-uniformly scaled ones use their tessellation and are
 // listed in approximations().
 #pragma once

@@ -481,6 +481,48 @@ TEST(BeamTracer, CrowdedTexelsAreHalvedBelowATexel) {
     }
 }
 
+// The outline of a quadric is a regular n-gon kept at the disk's area or the sphere's solid
+// angle: what is left falls as n^-4 (16 times per doubling), a disk seen from its axis and a
+// sphere tilted 40 degrees off the normal (whose solid angle is then exact at any n).
+TEST(BeamTracer, QuadricOutlinesConvergeAsTheFourthPower) {
+    const HemicubeFrame frame = *HemicubeFrame::fromView(Vec3(0.0), Vec3(0, 0, 1), Vec3(0, 1, 0));
+    Geometry disk, sphere;
+    Quadric d;
+    d.kind = Quadric::Kind::Disk;
+    d.radius = 1;
+    d.objectToWorld = translateMatrix(Vec3(0, 0, 1));
+    d.worldToObject = translateMatrix(Vec3(0, 0, -1));
+    disk.quadrics.push_back(d);
+    const double tilt = 40 * kPi / 180, q = 0.5 / 1.5;
+    const Vec3 centre(1.5 * std::sin(tilt), 0, 1.5 * std::cos(tilt));
+    Quadric s;
+    s.radius = 0.5;
+    s.zMin = -0.5;
+    s.zMax = 0.5;
+    s.objectToWorld = translateMatrix(centre);
+    s.worldToObject = translateMatrix(-centre);
+    sphere.quadrics.push_back(s);
+    const reference::UnoccludedFraction diskWant = reference::coaxialDisk(1, 1);
+    double previousDisk = 0, previousSphere = 0;
+    for (int n : {32, 64, 128}) {
+        BeamOptions options;
+        options.quadricSegments = n;
+        const ExactHemicube a = BeamTracer(disk, options).trace(frame, 16, Vec3(0, 0, 1));
+        const ExactHemicube b = BeamTracer(sphere, options).trace(frame, 16, Vec3(0, 0, 1));
+        const double diskError = std::abs(a.cosineWeightedVisible - diskWant.cosineWeighted);
+        const double sphereError = std::abs(b.cosineWeightedVisible - (1 - q * q * std::cos(tilt)));
+        EXPECT_NEAR(b.visibleFraction, std::sqrt(1 - q * q), 1e-14) << n;
+        if (previousDisk > 0) {
+            EXPECT_NEAR(previousDisk / diskError, 16, 1.5) << n;
+            EXPECT_NEAR(previousSphere / sphereError, 16, 1.5) << n;
+        }
+        std::printf("quadric outline n = %3d: disk cosine error %.3g, tilted sphere %.3g\n", n,
+                    diskError, sphereError);
+        previousDisk = diskError;
+        previousSphere = sphereError;
+    }
+}
+
 TEST(BeamTracer, SphereOutlineKeepsTheSolidAngle) {
     for (int n : {8, 64, 4096}) {
         std::vector<Vec3> outline = sphereOutline(Vec3(0.3, 0.2, 3), 1, Vec3(0.0), n);
