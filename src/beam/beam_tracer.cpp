@@ -75,6 +75,25 @@ struct Region {
     int i0, i1, j0, j1;
 };
 
+// Splits every piece at the line x = at (axis 0) or y = at (axis 1), appending the non-empty
+// parts below and above it.
+void splitPieces(const std::vector<Polygon2>& pieces, int axis, double at,
+                 std::vector<Polygon2>& lower, std::vector<Polygon2>& upper) {
+    Polygon2 below, above;
+    for (const Polygon2& p : pieces) {
+        splitAxis(p, axis, at, below, above);
+        if (!below.empty()) lower.push_back(below);
+        if (!above.empty()) upper.push_back(above);
+    }
+}
+
+// Whether one of the (convex) pieces covers a region of this area, to within kFullTolerance.
+bool oneCovers(const std::vector<Polygon2>& pieces, double area) {
+    for (const Polygon2& p : pieces)
+        if (area - signedArea(p) <= kFullTolerance) return true;
+    return false;
+}
+
 // Halves a region of more than one texel along the texel line nearest its middle, across its
 // longer side, and pushes both halves.
 void splitRegion(Region& region, std::vector<Region>& out) {
@@ -84,12 +103,7 @@ void splitRegion(Region& region, std::vector<Region>& out) {
         {}, region.i0, alongX ? middle : region.i1, region.j0, alongX ? region.j1 : middle};
     Region upper{
         {}, alongX ? middle : region.i0, region.i1, alongX ? region.j0 : middle, region.j1};
-    Polygon2 below, above;
-    for (const Polygon2& p : region.pieces) {
-        splitAxis(p, alongX ? 0 : 1, middle, below, above);
-        if (!below.empty()) lower.pieces.push_back(below);
-        if (!above.empty()) upper.pieces.push_back(above);
-    }
+    splitPieces(region.pieces, alongX ? 0 : 1, middle, lower.pieces, upper.pieces);
     region.pieces.clear();
     out.push_back(std::move(lower));
     out.push_back(std::move(upper));
@@ -336,13 +350,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             stack.pop_back();
             if (region.pieces.empty()) continue;
             const double full = double(region.i1 - region.i0) * (region.j1 - region.j0);
-            bool covered = false;
-            for (const Polygon2& p : region.pieces)
-                if (full - signedArea(p) <= kFullTolerance) {  // one convex piece covers it
-                    covered = true;
-                    break;
-                }
-            if (covered) {
+            if (oneCovers(region.pieces, full)) {
                 coverWholly(region);
                 continue;
             }
@@ -409,13 +417,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             const int64_t t = texelIndex(static_cast<int>(std::floor(cell.x0)),
                                          static_cast<int>(std::floor(cell.y0)), R);
             const double width = cell.x1 - cell.x0, height = cell.y1 - cell.y0;
-            bool covered = false;
-            for (const Polygon2& p : cell.pieces)
-                if (width * height - signedArea(p) <= kFullTolerance) {
-                    covered = true;
-                    break;
-                }
-            if (covered) {
+            if (oneCovers(cell.pieces, width * height)) {
                 const Polygon2 whole = rect(cell.x0, cell.y0, cell.x1, cell.y1);
                 coveredSolid[t] += signedSolidAngle(faceCoordinates(whole));
                 addToTotals(whole);
@@ -433,12 +435,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             const double middle = alongX ? 0.5 * (cell.x0 + cell.x1) : 0.5 * (cell.y0 + cell.y1);
             Cell lower{{}, cell.x0, alongX ? middle : cell.x1, cell.y0, alongX ? cell.y1 : middle};
             Cell upper{{}, alongX ? middle : cell.x0, cell.x1, alongX ? cell.y0 : middle, cell.y1};
-            Polygon2 below, above;
-            for (const Polygon2& p : cell.pieces) {
-                splitAxis(p, alongX ? 0 : 1, middle, below, above);
-                if (!below.empty()) lower.pieces.push_back(below);
-                if (!above.empty()) upper.pieces.push_back(above);
-            }
+            splitPieces(cell.pieces, alongX ? 0 : 1, middle, lower.pieces, upper.pieces);
             cells.push_back(std::move(lower));
             cells.push_back(std::move(upper));
         }

@@ -6,57 +6,16 @@ visibility run over a shaded scene opens none of its texture or light files.
 Run by ctest with PBRT, PBRT_SOURCE_DIR and PBRT_SHARED_SCENES_DIR set."""
 import json
 import os
-import struct
 import subprocess
 import tempfile
 import unittest
-import zlib
+
+from png_reader import read_png
 
 PBRT = os.environ["PBRT"]
 PBRT_IMAGE = os.environ["PBRT_IMAGE"]
 PBRT_PRT = os.environ["PBRT_PRT"]
 SHARED = os.path.abspath(os.environ["PBRT_SHARED_SCENES_DIR"])
-
-
-def read_png(path):
-    """8-bit RGB PNG (what the image film writes) -> (width, height, rows of bytes)."""
-    with open(path, "rb") as f:
-        data = f.read()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
-    pos, idat, width, height = 8, b"", 0, 0
-    while pos < len(data):
-        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + length]
-        if kind == b"IHDR":
-            width, height, depth, colour = struct.unpack(">IIBB", body[:10])
-            assert depth == 8 and colour == 2, (depth, colour)
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + length
-    raw = zlib.decompress(idat)
-    stride = 3 * width
-    rows, previous = [], bytearray(stride)
-    for y in range(height):
-        start = y * (stride + 1)
-        kind, line = raw[start], bytearray(raw[start + 1:start + 1 + stride])
-        for i in range(stride):
-            a = line[i - 3] if i >= 3 else 0
-            b = previous[i]
-            c = previous[i - 3] if i >= 3 else 0
-            if kind == 1:
-                line[i] = (line[i] + a) & 255
-            elif kind == 2:
-                line[i] = (line[i] + b) & 255
-            elif kind == 3:
-                line[i] = (line[i] + (a + b) // 2) & 255
-            elif kind == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                predictor = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
-                line[i] = (line[i] + predictor) & 255
-        rows.append(bytes(line))
-        previous = line
-    return width, height, rows
 
 
 def mean_value(rows):

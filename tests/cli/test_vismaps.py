@@ -15,6 +15,8 @@ import tempfile
 import unittest
 import zlib
 
+from png_reader import read_png
+
 PBRT = os.environ["PBRT"]
 VISMAP = os.environ["PBRT_VISMAP"]
 SOURCE = os.environ["PBRT_SOURCE_DIR"]
@@ -375,43 +377,6 @@ def local_faces(r, value):
              for j in range(r) for i in range(r)] for f in range(5)]
 
 
-def read_png_rgb(path):
-    """(width, height, rows of RGB bytes) of an 8-bit RGB, non-interlaced PNG."""
-    with open(path, "rb") as f:
-        data = f.read()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    pos, idat, width = 8, b"", 0
-    while pos < len(data):
-        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        chunk = data[pos + 8:pos + 8 + n]
-        if kind == b"IHDR":
-            width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", chunk)
-            assert (depth, colour, interlace) == (8, 2, 0)
-        elif kind == b"IDAT":
-            idat += chunk
-        pos += 12 + n
-    raw, stride, rows, previous = zlib.decompress(idat), 3 * width, [], bytearray(3 * width)
-    for y in range(height):
-        kind, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for x in range(stride):
-            a = line[x - 3] if x >= 3 else 0
-            b = previous[x]
-            c = previous[x - 3] if x >= 3 else 0
-            if kind == 1:
-                line[x] = (line[x] + a) & 0xFF
-            elif kind == 2:
-                line[x] = (line[x] + b) & 0xFF
-            elif kind == 3:
-                line[x] = (line[x] + (a + b) // 2) & 0xFF
-            elif kind == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 0xFF
-        rows.append(bytes(line))
-        previous = line
-    return width, height, rows
-
-
 def srgb8(v):
     e = 12.92 * v if v <= 0.0031308 else 1.055 * v ** (1 / 2.4) - 0.055
     return int(math.floor(e * 255 + 0.5))
@@ -544,7 +509,7 @@ class CoverageMaps(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         for face in ("px", "nx", "py", "ny", "pz"):
             self.assertTrue(os.path.exists(out + "." + face + ".exr"))
-        width, height, rows = read_png_rgb(out + ".cross.png")
+        width, height, rows = read_png(out + ".cross.png")
         R = self.R
         self.assertEqual((width, height), (4 * R, 3 * R))
         # +Z is the cell (1, 1) of the cross; +X the cell (2, 1), its right half never computed.

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -444,10 +445,11 @@ TEST(VismapAdversarialTest, EverySingleByteCorruptionIsRejected) {
     }
 }
 
-TEST(VismapAdversarialTest, CorruptionBehindAValidChecksumFailsCleanly) {
-    // As if the writer were broken: each byte changed and the CRC recomputed. The reader throws
-    // VismapError or returns a consistent map; it never crashes nor throws anything else.
-    const std::string file = encodeVismap(sampleLocal(4));
+// Every byte of `file` changed in every way with the CRC recomputed, as if the writer were
+// broken: the reader throws VismapError or returns a map, which `check` examines and which must
+// re-encode to the very same bytes (the encoding is canonical). Returns how many decoded.
+int decodeEveryResealedByteChange(const std::string& file,
+                                  const std::function<void(const Vismap&)>& check) {
     int decoded = 0;
     for (size_t at = 0; at + 4 < file.size(); ++at) {
         for (int x = 1; x < 256; ++x) {
@@ -457,16 +459,25 @@ TEST(VismapAdversarialTest, CorruptionBehindAValidChecksumFailsCleanly) {
             try {
                 Vismap back = decodeVismap(bad, "fuzz");
                 ++decoded;
-                ASSERT_EQ(back.faces.size(), back.header.faceCount);
-                for (const auto& face : back.faces) {
-                    ASSERT_EQ(face.size(), size_t(back.header.width) * back.header.height);
-                    for (uint8_t t : face) ASSERT_LE(t, 1);
-                }
-                EXPECT_EQ(encodeVismap(back), bad);  // what decodes re-encodes to the same bytes
+                check(back);
+                EXPECT_EQ(encodeVismap(back), bad);
             } catch (const VismapError&) {
             }
         }
     }
+    return decoded;
+}
+
+TEST(VismapAdversarialTest, CorruptionBehindAValidChecksumFailsCleanly) {
+    // The reader never crashes nor throws anything but VismapError.
+    const int decoded =
+        decodeEveryResealedByteChange(encodeVismap(sampleLocal(4)), [](const Vismap& back) {
+            ASSERT_EQ(back.faces.size(), back.header.faceCount);
+            for (const auto& face : back.faces) {
+                ASSERT_EQ(face.size(), size_t(back.header.width) * back.header.height);
+                for (uint8_t t : face) ASSERT_LE(t, 1);
+            }
+        });
     EXPECT_GT(decoded, 0);  // e.g. frame index, position and application flag bytes
 }
 
@@ -1050,25 +1061,12 @@ TEST(VismapCoverageTest, EveryTruncationAndEveryFlippedByteIsRejected) {
 }
 
 TEST(VismapCoverageTest, CorruptionBehindAValidChecksumFailsCleanly) {
-    // Each byte changed and the CRC recomputed: a VismapError, or a map that is valid and
-    // re-encodes to the very same bytes (the encoding is canonical).
-    const std::string file = encodeVismap(sampleCoverageLocal(4));
-    int decoded = 0;
-    for (size_t at = 0; at + 4 < file.size(); ++at)
-        for (int x = 1; x < 256; ++x) {
-            std::string bad = file;
-            bad[at] = char(uint8_t(bad[at]) ^ x);
-            fixCrc(bad);
-            try {
-                Vismap back = decodeVismap(bad, "fuzz");
-                ++decoded;
-                ASSERT_EQ(back.coverage.size(), back.header.faceCount);
-                for (const auto& face : back.coverage)
-                    for (float c : face) ASSERT_TRUE(c >= 0 && c <= 1);
-                EXPECT_EQ(encodeVismap(back), bad);
-            } catch (const VismapError&) {
-            }
-        }
+    const int decoded =
+        decodeEveryResealedByteChange(encodeVismap(sampleCoverageLocal(4)), [](const Vismap& back) {
+            ASSERT_EQ(back.coverage.size(), back.header.faceCount);
+            for (const auto& face : back.coverage)
+                for (float c : face) ASSERT_TRUE(c >= 0 && c <= 1);
+        });
     EXPECT_GT(decoded, 0);  // e.g. a coverage value's low mantissa bits
 }
 

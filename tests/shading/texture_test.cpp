@@ -119,8 +119,8 @@ std::string write2x2(const std::string& name) {
 TEST(Texture, ImageMapsInPbrtV2ScenesAreNotFlipped) {
     // pbrt-v2's ImageTexture looks up (s, t) without flipping t: t = 0 is the top row.
     const std::string path = write2x2("texture_2x2_v2.exr");
-    const SceneDescription s = parse("Texture \"v2\" \"spectrum\" \"imagemap\" \"string filename\" \"" +
-                                     path + "\"\n");
+    const SceneDescription s =
+        parse("Texture \"v2\" \"spectrum\" \"imagemap\" \"string filename\" \"" + path + "\"\n");
     CollectedDiagnostics diag;
     const TextureLibrary lib(s, diag.diagnostics);
     expectRGB(rgbAt(lib, "v2", {0.25f, 0.25f}), RGB(1, 0, 0), "top-left at t = 0.25");

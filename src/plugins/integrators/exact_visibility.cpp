@@ -139,8 +139,8 @@ class ExactVisibility final : public SurfaceIntegrator {
         for (size_t f = 0; f < exact.visible.size(); ++f)
             for (size_t t = 0; t < exact.visible[f].size(); ++t)
                 map.coverage[f][t] = static_cast<float>(exact.visible[f][t]);
-        vismapClearBelowHorizon(map);
-        vismapUpdateBinaryView(map);
+        // Below-horizon texels are 0 from the tracer, and the writer forces them so; it reads
+        // only the coverage, so the binary view need not be filled.
         const std::string path = insertFileSuffix(settings_.filename, frame.fileSuffix);
         writeVismapFile(path, map);
 
