@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "beam/triangle_bvh.h"
+#include "core/triangle_bvh.h"
 #include "core/hemicube.h"
 #include "core/mesh.h"
 

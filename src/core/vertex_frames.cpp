@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include <glm/geometric.hpp>
 
+#include "core/surface_offset.h"
 #include "core/transform.h"
 
 namespace pbrt {
@@ -56,32 +56,6 @@ bool windingPointsInwards(const TriangleMesh& mesh) {
     return nearlyClosed && volume6 < 0 && -volume6 > 0.05 * 0.29 * area2 * diagonal;
 }
 
-namespace {
-
-// The frame position p + offset, such that the float the rays start from (the cameras
-// round it to float) lies off the vertex on the offset's side in every coordinate the
-// offset moves. Where a component of the offset is below half a float spacing of the
-// vertex's coordinate (a normal nearly parallel to an adjacent face: at a corner of a thin
-// slab the offset along the side faces is ~1e-3 of the offset), the rounded position falls
-// back onto the vertex's coordinate and the eye lies exactly in the plane of that face,
-// where whether a ray starting on it is blocked is left to the accelerator (Embree, the
-// object list and GL then disagree). That component is moved to the next float beyond the
-// vertex instead. Scaling by a power of two scales the result exactly.
-glm::dvec3 offFloatVertex(const glm::dvec3& p, const glm::dvec3& offset) {
-    glm::dvec3 q = p + offset;
-    for (int k = 0; k < 3; ++k) {
-        if (offset[k] == 0) continue;
-        const float vertex = static_cast<float>(p[k]);  // p is a float vertex
-        const float rounded = static_cast<float>(q[k]);
-        if (offset[k] > 0 ? rounded <= vertex : rounded >= vertex)
-            q[k] = std::nextafter(vertex, offset[k] > 0 ? std::numeric_limits<float>::max()
-                                                        : -std::numeric_limits<float>::max());
-    }
-    return q;
-}
-
-}  // namespace
-
 std::vector<VertexPlacement> vertexPlacements(const Geometry& geometry, int shapeIndex,
                                               const VertexFrameOptions& options,
                                               const SourceLocation& location) {
@@ -102,11 +76,7 @@ std::vector<VertexPlacement> vertexPlacements(const Geometry& geometry, int shap
                         "sequence_renderer: shape " + std::to_string(shapeIndex) + " ('" +
                             mesh->origin.type + "') has no source vertices to render from");
     // The surfaces' bounds: a vertex no triangle uses must not move every frame.
-    Bounds3 bounds = geometry.surfaceBounds();
-    double extent =
-        std::max({std::abs(bounds.lower.x), std::abs(bounds.lower.y), std::abs(bounds.lower.z),
-                  std::abs(bounds.upper.x), std::abs(bounds.upper.y), std::abs(bounds.upper.z)});
-    double offset = options.normalOffset * extent;
+    const double offset = surfaceOffsetDistance(geometry, options.normalOffset);
     std::vector<glm::dvec3> normals = vertexNormals(*mesh);
     bool flip = options.orientation == NormalOrientation::Flip ||
                 (options.orientation == NormalOrientation::Auto && mesh->normals.empty() &&
@@ -122,7 +92,7 @@ std::vector<VertexPlacement> vertexPlacements(const Geometry& geometry, int shap
         }
         glm::dvec3 t, b;
         orthonormalBasis(n, &t, &b);
-        const glm::dvec3 q = offFloatVertex(p, offset * n);
+        const glm::dvec3 q = offsetOffFloat(p, offset * n);
         if (options.normalIsUp)
             placements.push_back({q, t, n, false});
         else

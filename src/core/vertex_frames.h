@@ -1,7 +1,8 @@
 // Frames at the vertices of a mesh: where the sequence renderer puts its camera for each vertex
 // (frame i = source vertex i), and what the benchmarks and other tools reproduce exactly.
-// A frame's position is the vertex moved off the surface along its normal; its view (hemicube
-// cameras) or up (hemisphere cameras) is the normal. See docs/vismaps.md for the rules.
+// A frame's position is the vertex moved off the surface along its normal (the rule of
+// core/surface_offset.h); its view (hemicube cameras) or up (hemisphere cameras) is the normal.
+// See docs/vismaps.md for the rules.
 #pragma once
 
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/mesh.h"
+#include "core/surface_offset.h"
 
 namespace pbrt {
 
@@ -23,7 +25,7 @@ struct VertexFrameOptions {
     // Offset along the normal, in units of the largest absolute coordinate of the surfaces'
     // bounds (2^-20 by default: a power of two, so a scene scaled by a power of two gets
     // exactly scaled rays).
-    double normalOffset = 9.5367431640625e-07;
+    double normalOffset = kDefaultNormalOffset;
     NormalOrientation orientation = NormalOrientation::Auto;
     bool normalIsUp = false;  // hemisphere cameras look around +y, hemicube cameras along +z
 };

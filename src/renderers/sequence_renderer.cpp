@@ -28,6 +28,7 @@
 #include "core/scene.h"
 #include "core/shard.h"
 #include "core/stats.h"
+#include "core/surface_offset.h"
 #include "core/vertex_frames.h"
 
 namespace pbrt {
@@ -48,9 +49,12 @@ class SequenceRenderer final : public Renderer {
               "index (0-based, in file order of the Shape directives) of a shape whose "
               "vertices become the frames: frame i is vertex i; -1 = use positions/views/ups"},
              {"float", "normaloffset", "9.5367431640625e-07",
-              "with meshshape: each position is moved this far along its normal, in units of "
-              "the largest absolute coordinate of the scene's bounds (default 2^-20, a power of "
-              "two so that scaling the scene by a power of two scales every ray exactly)"},
+              "how far a frame on a surface is moved off it along its axis (the view of a "
+              "hemicube camera, the up of hemisphere_camera), in units of the largest absolute "
+              "coordinate of the scene's surfaces: every meshshape frame (along its normal), "
+              "and every frame from positions whose eye lies within that distance of a surface "
+              "(default 2^-20, a power of two so that scaling the scene by a power of two "
+              "scales every ray exactly; 0 leaves every eye where it is)"},
              {"string", "orientation", "auto",
               "with meshshape, which way the normals point: \"auto\" keeps normals the file "
               "gives and otherwise orients the area-weighted ones outwards (flipped when the "
@@ -82,6 +86,7 @@ class SequenceRenderer final : public Renderer {
         // The hemisphere cameras look around their +y (up) axis, the hemicube cameras around
         // +z (view): a mesh frame points whichever the camera uses at the normal.
         r->frameOptions_.normalIsUp = context.partnerProvides(PluginCategory::Camera, "axis-up");
+        r->offsetAxis_ = surfaceOffsetAxis(context);
         if (!(r->frameOptions_.normalOffset >= 0) || !std::isfinite(r->frameOptions_.normalOffset))
             params.fail("normaloffset", "'float normaloffset' must be finite and >= 0");
         std::vector<glm::dvec3> positions = params.getPoint3s("positions");
@@ -134,8 +139,13 @@ class SequenceRenderer final : public Renderer {
                 vertexPlacements(job.scene.geometry(), meshShape_, frameOptions_, location_);
         const int64_t count = static_cast<int64_t>(placements_.size());
         int64_t begin = 0, end = count;
-        if (frameBegin_ >= 0) begin = frameBegin_, end = frameEnd_;
-        if (job.options.frameBegin >= 0) begin = job.options.frameBegin, end = job.options.frameEnd;
+        if (job.options.frameBegin >= 0) {
+            begin = job.options.frameBegin, end = job.options.frameEnd;
+            checkFrameRange(job, begin, end, count, /*commandLine=*/true);
+        } else if (frameBegin_ >= 0) {
+            begin = frameBegin_, end = frameEnd_;
+            checkFrameRange(job, begin, end, count, /*commandLine=*/false);
+        }
         begin = std::min(begin, count);
         end = std::min(end, count);
         // The run's frames [begin, end), of which this shard renders its part (core/shard.h).
@@ -145,6 +155,18 @@ class SequenceRenderer final : public Renderer {
         const auto started = std::chrono::steady_clock::now();
         const std::string startedAt = utcTimestamp();
         std::vector<int64_t> skippedFrames;
+
+        // Explicit frames on a surface are moved off it as meshshape frames are
+        // (core/surface_offset.h); meshshape frames already were, by vertexPlacements.
+        std::optional<SurfaceProximity> surfaces;
+        double offsetDistance = 0;
+        if (meshShape_ < 0 && offsetAxis_ != 0 && frameOptions_.normalOffset > 0) {
+            surfaces.emplace(job.scene.geometry());
+            offsetDistance =
+                surfaceOffsetDistance(job.scene.geometry(), frameOptions_.normalOffset);
+        }
+        int64_t moved = 0, alongSurface = 0;
+        std::string alongList;
 
         std::vector<FrameContext> frames;
         int64_t skipped = 0;
@@ -166,8 +188,29 @@ class SequenceRenderer final : public Renderer {
                 job.failedFrames.emplace_back(i, why);
                 continue;
             }
+            if (surfaces) {
+                const Vec3 axis(frame.cameraToWorld[offsetAxis_]);
+                const std::optional<Vec3> eye = offsetFromSurface(
+                    *surfaces, Vec3(frame.cameraToWorld[3]), axis, offsetDistance);
+                if (eye) {
+                    frame.cameraToWorld[3] = glm::dvec4(*eye, 1.0);
+                    ++moved;
+                    if (stillOnSurface(*surfaces, *eye, offsetDistance) && ++alongSurface <= 10)
+                        alongList += (alongList.empty() ? "" : ", ") + std::to_string(i);
+                }
+            }
             frames.push_back(frame);
         }
+        if (surfaces)
+            Stats::instance().setValue("frames_moved_off_surfaces", std::to_string(moved));
+        if (alongSurface > 0)
+            job.diagnostics.warning(
+                location_, "sequence_renderer: " + std::to_string(alongSurface) +
+                               " frames lie on a surface that their axis runs along (a view "
+                               "tangent to the surface): moved along the axis, the eye stays on "
+                               "the surface, and rays from it are decided by each back end's "
+                               "own rule; point the view away from the surface: frames " +
+                               alongList + (alongSurface > 10 ? ", ..." : ""));
         if (skipped > 0)
             job.diagnostics.warning(location_, "sequence_renderer: " + std::to_string(skipped) +
                                                    " vertices have no normal (no triangle uses "
@@ -175,6 +218,17 @@ class SequenceRenderer final : public Renderer {
                                                    "their normals cancel) and get no frame: " +
                                                    skippedList + (skipped > 10 ? ", ..." : ""));
 
+        // Frames were asked for, and not one of them can be rendered: nothing to write, and
+        // that is no success. (A shard whose part of the range is empty is not this.)
+        if (begin < end && frames.empty() && job.failedFrames.empty() &&
+            renderableIn(runBegin, runEnd) == 0)
+            throwSceneError(location_,
+                            "sequence_renderer: none of the " + std::to_string(runEnd - runBegin) +
+                                " frames " + std::to_string(runBegin) + ":" +
+                                std::to_string(runEnd) +
+                                " can be rendered: their vertices have no normal (no triangle "
+                                "uses them, or their triangles have no area or their normals "
+                                "cancel)");
         placementTimer.reset();
         const std::vector<FrameContext> shardFrames = frames;
         if (resume_ || job.options.resume) frames = incompleteFrames(job, frames);
@@ -277,6 +331,42 @@ class SequenceRenderer final : public Renderer {
     }
 
   private:
+    // A range that selects no frame of the sequence is an error (a usage error for --frames,
+    // a scene error for the "frames" parameter) that gives the sequence's range; one that
+    // reaches past the end gets a warning that says which frames do not exist.
+    void checkFrameRange(RenderJob& job, int64_t begin, int64_t end, int64_t count,
+                         bool commandLine) const {
+        const std::string asked =
+            commandLine
+                ? "--frames " + std::to_string(begin) + ":" +
+                      (end == INT64_MAX ? std::string() : std::to_string(end))
+                : "'integer frames' [ " + std::to_string(begin) + " " + std::to_string(end) + " ]";
+        const std::string has = "the sequence has " + std::to_string(count) + " frame" +
+                                (count == 1 ? "" : "s") +
+                                (count > 0 ? " (0:" + std::to_string(count) + ")" : "");
+        if (begin >= end || begin >= count) {
+            const std::string message = asked + " selects no frame: " + has;
+            if (commandLine) throw UsageError(message);
+            throwSceneError(location_, "sequence_renderer: " + message);
+        }
+        if (end > count && end != INT64_MAX)
+            job.diagnostics.warning(location_, "sequence_renderer: " + asked +
+                                                   " reaches past the "
+                                                   "end: " +
+                                                   has + ", so frames " + std::to_string(count) +
+                                                   ":" + std::to_string(end) +
+                                                   " do not exist and only " +
+                                                   std::to_string(begin) + ":" +
+                                                   std::to_string(count) + " are rendered");
+    }
+
+    // How many placements in [begin, end) have a normal to orient a frame by.
+    int64_t renderableIn(int64_t begin, int64_t end) const {
+        int64_t n = 0;
+        for (int64_t i = begin; i < end; ++i) n += !placements_[i].skip;
+        return n;
+    }
+
     static std::string hostName() {
         char name[256] = {};
         if (gethostname(name, sizeof name - 1) != 0) return "unknown";
@@ -331,6 +421,7 @@ class SequenceRenderer final : public Renderer {
     std::vector<VertexPlacement> placements_;
     int meshShape_ = -1;
     VertexFrameOptions frameOptions_;
+    int offsetAxis_ = 0;  // surfaceOffsetAxis of the camera
     int64_t frameBegin_ = -1, frameEnd_ = -1;
     bool resume_ = false;
 };

@@ -1,7 +1,7 @@
-// A bounding volume hierarchy over triangles for the one query beam tracing needs: every
-// triangle that may lie inside a convex cone of directions from an eye (a cube face's frustum,
-// cut by the horizon), given as half-spaces through the eye. The Accelerator plugins answer rays
-// only, so the exact integrator keeps this one beside them; it is built once per scene.
+// A bounding volume hierarchy over triangles for the queries that are not rays: every triangle
+// that may lie inside a convex cone of directions from an eye (a cube face's frustum, cut by the
+// horizon: beam tracing in exact_visibility), and every triangle whose box meets a box (which
+// frames lie on a surface: core/surface_offset.h). The Accelerator plugins answer rays only.
 #pragma once
 
 #include <cstdint>
@@ -11,7 +11,7 @@
 
 #include "core/transform.h"
 
-namespace pbrt::beam {
+namespace pbrt {
 
 class TriangleBvh {
   public:
@@ -23,6 +23,9 @@ class TriangleBvh {
     // dot(normals[p], x - eye) >= 0 (a superset of the triangles that meet the cone).
     void query(const Vec3& eye, const Vec3* normals, int planeCount,
                std::vector<uint32_t>& out) const;
+
+    // Appends to `out` every triangle whose bounding box meets the box [lower, upper].
+    void overlapping(const Vec3& lower, const Vec3& upper, std::vector<uint32_t>& out) const;
 
     size_t triangleCount() const { return triangles_.size(); }
 
@@ -39,4 +42,4 @@ class TriangleBvh {
     std::vector<uint32_t> triangles_;
 };
 
-}  // namespace pbrt::beam
+}  // namespace pbrt

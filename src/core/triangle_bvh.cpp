@@ -1,4 +1,4 @@
-#include "beam/triangle_bvh.h"
+#include "core/triangle_bvh.h"
 
 #include <algorithm>
 #include <limits>
@@ -7,7 +7,7 @@
 
 #include <glm/common.hpp>
 
-namespace pbrt::beam {
+namespace pbrt {
 
 namespace {
 constexpr uint32_t kLeafSize = 4;
@@ -15,7 +15,7 @@ constexpr uint32_t kLeafSize = 4;
 
 TriangleBvh::TriangleBvh(const std::vector<glm::vec3>& positions) {
     if (positions.size() / 3 > std::numeric_limits<uint32_t>::max())
-        throw std::length_error("exact_visibility: more than 2^32 - 1 triangles");
+        throw std::length_error("more than 2^32 - 1 triangles in one hierarchy");
     const uint32_t n = static_cast<uint32_t>(positions.size() / 3);
     std::vector<glm::vec3> centroids(n), lower(n), upper(n);
     for (uint32_t k = 0; k < n; ++k) {
@@ -96,4 +96,25 @@ void TriangleBvh::query(const Vec3& eye, const Vec3* normals, int planeCount,
     }
 }
 
-}  // namespace pbrt::beam
+void TriangleBvh::overlapping(const Vec3& lower, const Vec3& upper,
+                              std::vector<uint32_t>& out) const {
+    if (nodes_.empty()) return;
+    uint32_t stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& node = nodes_[stack[--top]];
+        if (node.lower.x > upper.x || node.lower.y > upper.y || node.lower.z > upper.z ||
+            node.upper.x < lower.x || node.upper.y < lower.y || node.upper.z < lower.z)
+            continue;
+        if (node.count > 0) {
+            out.insert(out.end(), triangles_.begin() + node.first,
+                       triangles_.begin() + node.first + node.count);
+        } else {
+            stack[top++] = node.first;
+            stack[top++] = node.right;
+        }
+    }
+}
+
+}  // namespace pbrt
