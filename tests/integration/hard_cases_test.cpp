@@ -40,6 +40,7 @@
 #include "core/parser.h"
 #include "core/references.h"
 #include "core/render_job.h"
+#include "core/vertex_frames.h"
 #include "core/vismap.h"
 #include "core/vismap_stats.h"
 
@@ -873,7 +874,7 @@ const std::string kSoupFrame = "LookAt 0 0 0  0 0 1  0 1 0\n";
 // bit-identical to the map without them (they block nothing), every backend; and every texel
 // decided by the independent test (which skips no degenerate triangle: they have no volume
 // with the eye) is right. A mesh of degenerate triangles alone gives its vertices no normal:
-// no frame, one warning, no failed frame, no NaN.
+// no frame, one warning, no failed frame, no NaN, and an error: nothing can be rendered.
 TEST_P(HardCaseDegenerate, ZeroAreaAndCollinearTrianglesBlockNothing) {
     const int R = kSoupR;
     auto onRay = [R](CubeFace f, int i, int j, double t) {
@@ -920,7 +921,8 @@ TEST_P(HardCaseDegenerate, ZeroAreaAndCollinearTrianglesBlockNothing) {
     // Frames from a mesh of degenerate triangles only.
     std::string dir = freshDirectory("degframes");
     Outcome o = run(hemicubeScene(backend(), true, 16, meshFrames(0), degenerate.shape()), dir);
-    EXPECT_EQ(o.error, "");
+    EXPECT_NE(o.error.find("can be rendered: their vertices have no normal"), std::string::npos)
+        << o.error;
     EXPECT_TRUE(o.files.empty());
     EXPECT_TRUE(o.failedFrames.empty());
     ASSERT_EQ(o.warnings.size(), 1u) << joined(o.warnings);
@@ -1037,7 +1039,9 @@ TEST_P(HardCaseDegenerate, DuplicateCoplanarFaces) {
     sheet.indices = {0, 1, 2, 0, 2, 3, 0, 2, 1, 0, 3, 2};
     std::string dir = freshDirectory("sheet");
     Outcome o = run(hemicubeScene(backend(), true, 16, meshFrames(0), sheet.shape()), dir);
-    EXPECT_EQ(o.error, "");
+    // No frame can be rendered: an error that says why, not an empty success.
+    EXPECT_NE(o.error.find("none of the 4 frames 0:4 can be rendered"), std::string::npos)
+        << o.error;
     EXPECT_TRUE(o.files.empty());
     EXPECT_TRUE(o.failedFrames.empty());
     ASSERT_EQ(o.warnings.size(), 1u) << joined(o.warnings);
@@ -1584,6 +1588,303 @@ INSTANTIATE_TEST_SUITE_P(HardCase, HardCaseGlNearPlane, ::testing::Values(true, 
                              return info.param ? "local" : "global";
                          });
 
+// ---------------------------------------------------------------------------------------------
+// 10. Frames placed on a surface by hand (core/surface_offset.h): explicit positions and LookAt
+// eyes on a surface get the limit from just above it, as meshshape frames do, on every back
+// end: "embree" (robust), "embree-fast" (robust off), "objectlist", "gl" (EGL, or what "auto"
+// picks), "gl-osmesa", "exact" (exact_visibility, coverage maps).
+
+std::string onSurfaceScene(const std::string& backend, bool local, int R,
+                           const std::string& preamble, const std::string& world) {
+    if (backend == "exact") {
+        const std::string r = std::to_string(R);
+        return preamble + "Camera \"" + (local ? "hemicube_camera" : "hemicube_camera_global") +
+               "\"\nFilm \"film_noop\"\nSampler \"hemicube_sampler\" \"integer xresolution\" 1 "
+               "\"integer yresolution\" 1\nSurfaceIntegrator \"exact_visibility\" \"string "
+               "filename\" \"@OUT@\" \"integer xresolution\" " +
+               r + " \"integer yresolution\" " + r + "\nWorldBegin\n" + world + "WorldEnd\n";
+    }
+    if (backend == "gl-osmesa")
+        return hemicubeScene("gl", local, R, preamble, world, "\"string glbackend\" \"osmesa\"");
+    if (backend == "embree-fast") {
+        std::string text = hemicubeScene("embree", local, R, preamble, world);
+        const std::string accelerator = "Accelerator \"embree\"";
+        text.replace(text.find(accelerator), accelerator.size(),
+                     accelerator + " \"bool robust\" \"false\"");
+        return text;
+    }
+    return hemicubeScene(backend, local, R, preamble, world);
+}
+
+// Renders and returns the maps in frame order, whether the film or the integrator wrote them.
+std::vector<Vismap> renderOnSurface(const std::string& text, const std::string& name,
+                                    std::vector<std::string>* warnings = nullptr) {
+    std::string dir = freshDirectory(name);
+    Outcome o = run(text, dir);
+    EXPECT_EQ(o.error, "");
+    EXPECT_TRUE(o.failedFrames.empty()) << o.failedFrames.size() << " frames failed";
+    if (warnings) *warnings = o.warnings;
+    std::vector<Vismap> maps;
+    for (const auto& entry : fs::directory_iterator(dir))
+        if (entry.path().extension() == ".vismap")
+            maps.push_back(readVismapFile(entry.path().string()));
+    std::sort(maps.begin(), maps.end(), [](const Vismap& a, const Vismap& b) {
+        return a.header.frameIndex < b.header.frameIndex;
+    });
+    fs::remove_all(dir);
+    return maps;
+}
+
+// Area-weighted vertex normals, computed here from the triangles (independently of the
+// renderer's vertexNormals), normalized.
+std::vector<Vec3> areaWeightedNormals(const Mesh& mesh) {
+    std::vector<Vec3> n(mesh.points.size(), Vec3(0.0));
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const int a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+        const Vec3 face =
+            glm::cross(mesh.points[b] - mesh.points[a], mesh.points[c] - mesh.points[a]);
+        for (int v : {a, b, c}) n[v] += face;
+    }
+    for (Vec3& v : n) v = glm::normalize(v);
+    return n;
+}
+
+// An up vector perpendicular to the view.
+Vec3 upFor(const Vec3& view) {
+    const Vec3 helper = std::abs(view.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+    return glm::normalize(glm::cross(view, helper));
+}
+
+std::string lookAt(const Vec3& eye, const Vec3& view) {
+    const Vec3 up = upFor(view);
+    return "LookAt " + vec(eye) + " " + vec(eye + view) + " " + vec(up) + "\n";
+}
+
+class HardCaseOnSurface : public HardCase {
+  protected:
+    // What expectWithinBound and decisionMargin call the rasterizer.
+    // Embree without robust mode leaks rays through shared edges (docs/accuracy.md), as the
+    // rasterizer misses texels along silhouettes: both get the rasterizer's 1% of decided texels.
+    std::string boundBackend() const {
+        return backend().rfind("gl", 0) == 0 || backend() == "embree-fast" ? std::string("gl")
+                                                                           : backend();
+    }
+    // Texels that may be wrong out of `computed`: none, but 1% for the leaking back ends.
+    int64_t allowedWrong(int64_t computed) const {
+        return backend() == "embree-fast" ? computed / 100 : 0;
+    }
+};
+
+// Explicit frames at every vertex of convex meshes (the tetrahedron and the grid box of
+// VerticesOfClosedAndConvexMeshes, the thin slab), the eye exactly on the vertex: with the
+// outward normal as view every computed texel is 1, with the inward one every texel is 0 (the
+// frame is then inside the closed mesh). Exact. Before the rule, Embree gave 0 at the outward
+// frames (the vertex's own triangles block every ray at t = 0).
+TEST_P(HardCaseOnSurface, ExplicitFramesAtVerticesOfConvexMeshes) {
+    std::vector<std::pair<const char*, Mesh>> solids;
+    solids.push_back({"grid box", gridBox(gridCoordinates(4, 1)).rounded()});
+    Mesh slab = gridBox({-1, 1}, Vec3(0.0), 1.0);
+    for (Vec3& p : slab.points) p *= Vec3(0.5, 0.5, 1.0 / 512);
+    solids.push_back({"slab", slab.rounded()});
+    Mesh tet;
+    for (const Vec3& p :
+         {Vec3(0.1, 0.2, 0.05), Vec3(3, 0.3, -0.2), Vec3(0.4, 2.5, 0.1), Vec3(0.7, 0.9, 1.75)})
+        tet.add(p);
+    const Vec3 centroid = (tet.points[0] + tet.points[1] + tet.points[2] + tet.points[3]) / 4.0;
+    for (std::array<int, 3> f : {std::array<int, 3>{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}})
+        tet.oriented(f[0], f[1], f[2],
+                     (tet.points[f[0]] + tet.points[f[1]] + tet.points[f[2]]) / 3.0 - centroid);
+    solids.push_back({"tetrahedron", tet.rounded()});
+    const int R = backend() == "exact" ? 8 : 16;
+    for (const auto& [name, mesh] : solids) {
+        SCOPED_TRACE(name);
+        const std::vector<Vec3> normals = areaWeightedNormals(mesh);
+        for (int sign : {1, -1}) {
+            std::vector<Vec3> views, ups;
+            for (const Vec3& n : normals) {
+                views.push_back(double(sign) * n);
+                ups.push_back(upFor(n));
+            }
+            std::vector<Vismap> maps = renderOnSurface(
+                onSurfaceScene(backend(), true, R, sequenceRenderer(mesh.points, views, ups),
+                               mesh.shape()),
+                "onsurface_convex");
+            ASSERT_EQ(maps.size(), mesh.points.size());
+            const int want = sign > 0 ? 1 : 0;
+            int64_t wrong = 0;
+            double worst = 0;
+            for (const Vismap& m : maps) {
+                wrong += texelsNot(m, want);
+                worst = std::max(worst, std::abs(visibleFractions(m).cosineWeighted - want));
+            }
+            const int64_t computed = static_cast<int64_t>(maps.size()) * 3 * R * R;
+            EXPECT_LE(wrong, allowedWrong(computed)) << (sign > 0 ? "outward" : "inward");
+            if (allowedWrong(computed) == 0) {
+                EXPECT_LE(worst, 1e-9) << (sign > 0 ? "outward" : "inward");
+            }
+            report(backend(), std::string("explicit frames on ") + name +
+                                  (sign > 0 ? " outward" : " inward") + ": " +
+                                  std::to_string(maps.size()) + " vertices, texels != " +
+                                  std::to_string(want) + ": " + std::to_string(wrong));
+        }
+    }
+}
+
+// A frame on the crease of a V-groove (90 and 120 degrees) and in an inside cube corner, placed
+// by hand: an explicit position on the crease or corner (sequence_renderer), and a LookAt eye
+// there (still_renderer), the view along the bisector. Bound: the boundary-texel bound against
+// the closed forms sin(b/2) and sqrt(3)/4 (before the rule: 0 on Embree, 0.840 instead of 0.866
+// on GL at 120 degrees).
+TEST_P(HardCaseOnSurface, CreaseAndCornerPlacedByHand) {
+    const double L = 4096;
+    const int R = backend() == "exact" ? 8 : 32;
+    struct Case {
+        std::string name;
+        Mesh mesh;
+        Vec3 view;
+        Occluder occluder;
+        UnoccludedFraction expected;
+    };
+    std::vector<Case> cases;
+    for (double degrees : {90.0, 120.0})
+        cases.push_back({"vgroove " + shortNum(degrees), vGrooveMesh(degrees, L), Vec3(0, 0, 1),
+                         vGrooveOccluder(degrees, 0), reference::vGroove(degrees * kPi / 180)});
+    cases.push_back({"cube corner", cubeCornerMesh(L), glm::normalize(Vec3(1, 1, 1)),
+                     cubeCornerOccluder(0), reference::insideCubeCorner()});
+    for (const Case& c : cases) {
+        for (bool still : {false, true}) {
+            SCOPED_TRACE(c.name + (still ? " LookAt" : " positions"));
+            const std::string preamble =
+                still ? lookAt(Vec3(0.0), c.view)
+                      : sequenceRenderer({Vec3(0.0)}, {c.view}, {upFor(c.view)});
+            std::vector<Vismap> maps = renderOnSurface(
+                onSurfaceScene(backend(), true, R, preamble, c.mesh.shape()), "onsurface_crease");
+            ASSERT_EQ(maps.size(), 1u);
+            const double margin = finiteWallMargin(maps[0], Vec3(0.0), L);
+            Occluder occluder = c.name == "cube corner"
+                                    ? cubeCornerOccluder(margin)
+                                    : vGrooveOccluder(c.name == "vgroove 90" ? 90 : 120, margin);
+            Evaluation e = evaluate(maps[0], occluder, c.expected);
+            report(backend(),
+                   e.line(c.name + (still ? " LookAt" : " positions") + " R=" + std::to_string(R)));
+            expectWithinBound(boundBackend(), e);
+            if (backend() == "exact") {
+                // The exact method's only error is the eye's offset (2^-8 against walls of 4096).
+                const VisibleFractions exact = recordedOrSummedFractions(maps[0]);
+                EXPECT_NEAR(exact.cosineWeighted, c.expected.cosineWeighted, 1e-5);
+                EXPECT_NEAR(exact.visible, c.expected.unweighted, 1e-5);
+            }
+        }
+    }
+}
+
+// Explicit frames at bunny vertices (the pbrt-v2 bunny), positions exactly the vertices and
+// views and ups those of the meshshape frames there, give the meshshape frames' maps: every
+// texel equal, the eyes equal to 1e-15 of the scene's extent.
+TEST_P(HardCaseOnSurface, ExplicitFramesAtBunnyVerticesEqualMeshFrames) {
+    const std::string bunny = std::string(PBRT_SHARED_SCENES_DIR) + "/pbrt-v2/geometry/bunny.pbrt";
+    ASSERT_TRUE(fs::exists(bunny)) << bunny;
+    const std::string world = "Include \"" + bunny + "\"\n";
+    const bool slow = backend() == "exact" || backend() == "objectlist";
+    const int R = slow ? 8 : 16, first = 1000, count = slow ? 3 : 40;
+    // The meshshape frames' placements, from the loaded geometry.
+    Diagnostics diag([](const std::string&) {});
+    SceneDescription description = parseSceneString(
+        onSurfaceScene(backend(), true, R, meshFrames(0, "auto", first, first + count), world),
+        "hard_cases_test.pbrt", diag, std::string(PBRT_SOURCE_DIR) + "/scenes");
+    PluginRegistry registry;
+    LoadedScene loaded = loadScene(description, registry, diag);
+    const Geometry& geometry = loaded.scene->geometry();
+    VertexFrameOptions options;
+    std::vector<VertexPlacement> placements =
+        vertexPlacements(geometry, 0, options, SourceLocation{});
+    const TriangleMesh* mesh = nullptr;
+    for (const TriangleMesh& m : geometry.meshes)
+        if (m.origin.shapeIndex == 0) mesh = &m;
+    ASSERT_NE(mesh, nullptr);
+    // (Vertices without a normal get no meshshape frame and are left out here too.)
+    std::vector<Vec3> positions, views, ups;
+    for (int v = first; v < first + count; ++v) {
+        if (placements[v].skip) continue;
+        positions.push_back(Vec3(mesh->positions[v]));
+        views.push_back(placements[v].view);
+        ups.push_back(placements[v].up);
+    }
+    std::vector<Vismap> meshMaps = renderOnSurface(
+        onSurfaceScene(backend(), true, R, meshFrames(0, "auto", first, first + count), world),
+        "onsurface_bunny_mesh");
+    std::vector<Vismap> explicitMaps = renderOnSurface(
+        onSurfaceScene(backend(), true, R, sequenceRenderer(positions, views, ups), world),
+        "onsurface_bunny_explicit");
+    ASSERT_GE(positions.size(), static_cast<size_t>(count) * 3 / 4);
+    ASSERT_EQ(meshMaps.size(), positions.size());
+    ASSERT_EQ(explicitMaps.size(), positions.size());
+    const Bounds3 b = geometry.surfaceBounds();
+    const double extent = std::max({std::abs(b.lower.x), std::abs(b.lower.y), std::abs(b.lower.z),
+                                    std::abs(b.upper.x), std::abs(b.upper.y), std::abs(b.upper.z)});
+    int64_t differing = 0;
+    double meanVisible = 0, largestEyeDifference = 0;
+    for (size_t k = 0; k < positions.size(); ++k) {
+        differing += texelsDiffering(meshMaps[k], explicitMaps[k]);
+        if (backend() == "exact") {
+            EXPECT_EQ(visibleFractions(meshMaps[k]).cosineWeighted,
+                      visibleFractions(explicitMaps[k]).cosineWeighted);
+        }
+        largestEyeDifference =
+            std::max(largestEyeDifference,
+                     glm::length(meshMaps[k].header.position - explicitMaps[k].header.position));
+        meanVisible += visibleFractions(explicitMaps[k]).cosineWeighted / positions.size();
+    }
+    EXPECT_EQ(differing, 0);
+    EXPECT_LE(largestEyeDifference, 1e-15 * extent);
+    // The bunny's vertices see most of their hemisphere (0.007 on Embree before the rule).
+    EXPECT_GT(meanVisible, 0.5);
+    report(backend(), "explicit frames at " + std::to_string(positions.size()) +
+                          " bunny vertices " + std::to_string(first) + ".." +
+                          std::to_string(first + count - 1) + " R=" + std::to_string(R) +
+                          ": texels differing from meshshape frames " + std::to_string(differing) +
+                          ", mean cosine-weighted visible " + shortNum(meanVisible));
+}
+
+// The rule keeps frames off the surfaces where they are: a frame 1e-3 above a plane keeps its
+// eye exactly (bit for bit in the header), and with normaloffset 0 an explicit frame on the
+// plane keeps its eye too.
+TEST_P(HardCaseOnSurface, FramesOffTheSurfacesKeepTheirEye) {
+    Mesh ground;
+    for (const Vec3& p : {Vec3(-1, -1, 0), Vec3(1, -1, 0), Vec3(1, 1, 0), Vec3(-1, 1, 0)})
+        ground.add(p);
+    ground.oriented(0, 1, 2, {0, 0, 1});
+    ground.oriented(0, 2, 3, {0, 0, 1});
+    const Vec3 above(0.25, 0.125, 1.0 / 1024), on(0.25, 0.125, 0);
+    std::string renderer =
+        sequenceRenderer({above, on}, {{0, 0, 1}, {0, 0, 1}}, {{0, 1, 0}, {0, 1, 0}});
+    std::vector<Vismap> maps =
+        renderOnSurface(onSurfaceScene(backend(), true, 8, renderer, ground.shape()), "offsurface");
+    ASSERT_EQ(maps.size(), 2u);
+    EXPECT_EQ(maps[0].header.position, above);
+    EXPECT_GT(maps[1].header.position.z, 0.0);
+    EXPECT_EQ(texelsNot(maps[1], 1), 0);
+    renderer.insert(renderer.size() - 1, " \"float normaloffset\" 0");
+    maps = renderOnSurface(onSurfaceScene(backend(), true, 8, renderer, ground.shape()),
+                           "offsurface_zero");
+    ASSERT_EQ(maps.size(), 2u);
+    EXPECT_EQ(maps[1].header.position, on);
+}
+
+// A view along the surface the eye lies on cannot be lifted off it: a warning says so.
+TEST(HardCaseOnSurfaceWarning, ViewAlongTheSurfaceIsReported) {
+    Mesh ground;
+    for (const Vec3& p : {Vec3(-1, -1, 0), Vec3(1, -1, 0), Vec3(1, 1, 0), Vec3(-1, 1, 0)})
+        ground.add(p);
+    ground.oriented(0, 1, 2, {0, 0, 1});
+    ground.oriented(0, 2, 3, {0, 0, 1});
+    std::vector<std::string> warnings;
+    renderOnSurface(
+        onSurfaceScene("embree", true, 8, lookAt(Vec3(0.0), Vec3(1, 0, 0)), ground.shape()),
+        "alongsurface", &warnings);
+    EXPECT_NE(joined(warnings).find("axis runs along"), std::string::npos) << joined(warnings);
+}
+
 std::string backendName(const ::testing::TestParamInfo<const char*>& info) {
     return info.param;
 }
@@ -1597,6 +1898,14 @@ INSTANTIATE_TEST_SUITE_P(HardCase, HardCaseScale, ::testing::Values("embree", "o
                          backendName);
 INSTANTIATE_TEST_SUITE_P(HardCase, HardCaseDegenerate,
                          ::testing::Values("embree", "objectlist", "gl"), backendName);
+INSTANTIATE_TEST_SUITE_P(HardCase, HardCaseOnSurface,
+                         ::testing::Values("embree", "embree-fast", "objectlist", "gl", "gl-osmesa",
+                                           "exact"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                             std::string name = info.param;
+                             std::replace(name.begin(), name.end(), '-', '_');
+                             return name;
+                         });
 INSTANTIATE_TEST_SUITE_P(HardCase, HardCaseBadFrame, ::testing::Values("embree", "gl"),
                          backendName);
 
