@@ -201,7 +201,7 @@ class SequenceRenderer final : public Renderer {
             }
             frames.push_back(frame);
         }
-        if (surfaces)
+        if (meshShape_ < 0)
             Stats::instance().setValue("frames_moved_off_surfaces", std::to_string(moved));
         if (alongSurface > 0)
             job.diagnostics.warning(
