@@ -50,7 +50,10 @@ def render(pbrt, d, name, integrator_line, size, spp, out, sampler=None):
 
 
 def diff(tool, a, b):
-    r = run([tool, "diff", "--json", a, b])
+    # A measurement, not a check: exit 1 (RMSE above the default --max-rmse 0) is expected.
+    r = subprocess.run([tool, "diff", "--json", a, b], capture_output=True, text=True)
+    if r.returncode not in (0, 1) or not r.stdout:
+        sys.exit("prt_accuracy: pbrt-image diff %s %s\n%s" % (a, b, r.stderr))
     return json.loads(r.stdout)
 
 

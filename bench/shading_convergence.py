@@ -53,8 +53,11 @@ def render(pbrt, scene, size, sampler, spp, out, directory, crop, integrator, se
 
 
 def diff(tool, reference, image):
+    # A measurement, not a check: exit 1 (RMSE above the default --max-rmse 0) is expected.
     r = subprocess.run([tool, "diff", "--json", "--clamp", "1", reference, image],
-                       capture_output=True, text=True, check=True)
+                       capture_output=True, text=True)
+    if r.returncode not in (0, 1) or not r.stdout:
+        sys.exit("shading_convergence: pbrt-image diff failed\n" + r.stderr)
     return json.loads(r.stdout)
 
 

@@ -59,6 +59,11 @@ add_test(NAME cli_frames COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(cli_frames PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 
+# The README's and docs' claims against the files and tests they describe.
+add_test(NAME cli_claims COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_claims.py)
+set_tests_properties(cli_claims PROPERTIES TIMEOUT 60 LABELS cli ENVIRONMENT
+  "PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
+
 # Malformed scenes (tests/data/malformed/) and damaged vismaps: exit 1 with a located error.
 add_test(NAME cli_malformed COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_malformed.py)
 set_tests_properties(cli_malformed PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -51,8 +52,10 @@ options:
                       pbrt-vismap verify checks a set of them (docs/cluster.md)
   --spp N             samples per pixel, replacing the scene's (pixelsamples; stratified:
                       xsamples = ysamples = sqrt(N) rounded)
-  --resolution WxH    image size, replacing the film's xresolution and yresolution
-  --outfile FILE      the film's output file, replacing its filename
+  --resolution WxH    image size, replacing the film's xresolution and yresolution (with
+                      film_noop: the surface integrator's, which writes the files itself)
+  --outfile FILE      the film's output file, replacing its filename (.exr or .png for an
+                      image; with film_noop: the surface integrator's)
   --cropwindow X0 X1 Y0 Y1
                       render only this part of the image (fractions), replacing the film's
   --sampler NAME      the sampler, replacing the scene's (and its parameters: use --spp)
@@ -77,6 +80,11 @@ struct Options {
     std::vector<double> cropWindow;
     pbrt::ShardSpec shard;
     std::string manifest;
+    // Where --outfile and --resolution were given (argv indices, 0 = not given), and argv as one
+    // line, so that errors about their values point at them (exit status 2).
+    int outfileArg = 0, resolutionArg = 0;
+    std::string commandLine;
+    std::vector<int> argColumns;  // 1-based column of each argv entry in commandLine
 };
 
 int wholeNumber(const std::string& text, const char* flag, long low, long high) {
@@ -98,8 +106,44 @@ pbrt::Param integerParam(const std::string& name, int value) {
     return p;
 }
 
+// The table of the plugin named, or null where no module has that name (the loader then says
+// so, at the directive).
+const pbrt::PluginInfo* tableOf(pbrt::PluginRegistry& registry, pbrt::PluginCategory category,
+                                const std::string& name) {
+    try {
+        if (registry.findModule(category, name).empty()) return nullptr;
+        return registry.load(category, name).info;
+    } catch (const pbrt::PluginError&) {
+        return nullptr;
+    }
+}
+
+// What --outfile and --resolution set: the film's parameters, or, where the film writes nothing
+// ("no-output": film_noop), those of the surface integrator that writes the files itself from
+// its own (the whole-face integrators). Given to a film that writes nothing they would be
+// silently ignored, so where no integrator takes them either, the run stops.
+pbrt::PluginSpec& outputSpec(const char* flag, std::initializer_list<const char*> names,
+                             pbrt::SceneDescription& d, pbrt::PluginRegistry& registry) {
+    const pbrt::PluginInfo* film = tableOf(registry, pbrt::PluginCategory::Film, d.film.name);
+    if (!film || !film->providesCapability("no-output")) return d.film;
+    const std::string name = d.surfaceIntegrator.given()
+                                 ? d.surfaceIntegrator.name
+                                 : pbrt::defaultPluginName(pbrt::PluginCategory::Integrator);
+    const pbrt::PluginInfo* integrator = tableOf(registry, pbrt::PluginCategory::Integrator, name);
+    if (!integrator) return d.film;  // an unknown integrator: the loader reports it
+    bool takes = true;
+    for (const char* n : names) takes = takes && integrator->findParam(n);
+    if (takes && d.surfaceIntegrator.given()) return d.surfaceIntegrator;
+    throw pbrt::UsageError(std::string(flag) + " would be ignored: film '" + film->name +
+                           "' writes no file, and surface integrator '" + name +
+                           "' writes none itself; name a film that writes files (Film "
+                           "\"hemicube_vismap\", \"vismap\" or \"image\")");
+}
+
 // The command line's --spp, --resolution and --outfile, written over the scene's parameters.
-void applyOverrides(const Options& o, pbrt::SceneDescription& d) {
+void applyOverrides(const Options& o, pbrt::SceneDescription& d, pbrt::PluginRegistry& registry,
+                    const pbrt::SourceFile* commandLine) {
+    auto at = [&](int arg) { return pbrt::SourceLocation{commandLine, 1, o.argColumns[arg]}; };
     // A scene that names no film or sampler gets the defaults, which the options then change.
     auto name = [](pbrt::PluginSpec& spec, pbrt::PluginCategory category) {
         if (spec.given()) return;
@@ -142,8 +186,13 @@ void applyOverrides(const Options& o, pbrt::SceneDescription& d) {
         d.sampler.params.add(integerParam("seed", o.seed));
     }
     if (o.xResolution > 0) {
-        d.film.params.add(integerParam("xresolution", o.xResolution));
-        d.film.params.add(integerParam("yresolution", o.yResolution));
+        pbrt::PluginSpec& target =
+            outputSpec("--resolution", {"xresolution", "yresolution"}, d, registry);
+        for (pbrt::Param p : {integerParam("xresolution", o.xResolution),
+                              integerParam("yresolution", o.yResolution)}) {
+            p.location = at(o.resolutionArg);
+            target.params.add(p);
+        }
     }
     if (!o.outfile.empty()) {
         pbrt::Param p;
@@ -151,7 +200,8 @@ void applyOverrides(const Options& o, pbrt::SceneDescription& d) {
         p.typeName = "string";
         p.name = "filename";
         p.strings = {o.outfile};
-        d.film.params.add(p);
+        p.location = at(o.outfileArg);
+        outputSpec("--outfile", {"filename"}, d, registry).params.add(p);
     }
 }
 
@@ -181,6 +231,11 @@ Options parseArguments(int argc, char** argv) {
         if (i + 1 >= argc) throw pbrt::UsageError(std::string(flag) + " needs a value");
         return argv[++i];
     };
+    for (int i = 0; i < argc; ++i) {
+        o.commandLine += i ? " " : "";
+        o.argColumns.push_back(static_cast<int>(o.commandLine.size()) + 1);
+        o.commandLine += argv[i];
+    }
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
         if (a == "--help" || a == "-h") {
@@ -209,6 +264,7 @@ Options parseArguments(int argc, char** argv) {
         } else if (a == "--spp") {
             o.spp = wholeNumber(value(i, "--spp"), "--spp", 1, 1 << 20);
         } else if (a == "--resolution") {
+            o.resolutionArg = i;
             const std::string v = value(i, "--resolution");
             const size_t x = v.find('x');
             if (x == std::string::npos)
@@ -241,6 +297,7 @@ Options parseArguments(int argc, char** argv) {
         } else if (a == "--sampler") {
             o.sampler = value(i, "--sampler");
         } else if (a == "--outfile") {
+            o.outfileArg = i;
             o.outfile = value(i, "--outfile");
         } else if (a == "--stats") {
             o.statsFile = value(i, "--stats");
@@ -324,11 +381,13 @@ int main(int argc, char** argv) {
     // disk, naming the file, instead of the signal ending the process.
     std::signal(SIGXFSZ, SIG_IGN);
     pbrt::Diagnostics diagnostics;
+    const pbrt::SourceFile* commandLine =
+        pbrt::SourceRegistry::instance().add("command line", options.commandLine);
     int status = 0;
     try {
         pbrt::SceneDescription description = pbrt::parseSceneFiles(options.scenes, diagnostics);
         for (const std::string& f : description.filesRead) pbrt::Stats::instance().addFileRead(f);
-        applyOverrides(options, description);
+        applyOverrides(options, description, registry, commandLine);
         pbrt::LoadedScene loaded = pbrt::loadScene(description, registry, diagnostics);
         if (options.check) {
             if (!options.quiet) {
@@ -396,7 +455,8 @@ int main(int argc, char** argv) {
         }
     } catch (const pbrt::SceneError& e) {
         std::cerr << e.what() << "\n";
-        status = 1;
+        // A value given on the command line (--outfile k.jpg) is a usage error.
+        status = e.location().file == commandLine ? 2 : 1;
     } catch (const pbrt::UsageError& e) {
         std::cerr << "pbrt: error: " << e.what() << "\n";
         status = 2;

@@ -1,19 +1,23 @@
-// pbrt-image: looks at and compares the images the films write (OpenEXR).
+// pbrt-image: looks at and compares the images the films write (OpenEXR, PNG).
 //
-//   pbrt-image info IMAGE.exr             size, crop window, mean/min/max, non-finite pixels
-//   pbrt-image diff [--json] [--clamp MAX] A.exr B.exr  RMSE, relative RMSE, largest difference
-//   pbrt-image topng IMAGE.exr OUT.png [--exposure STOPS]
+//   pbrt-image info IMAGE                 size, crop window, mean/min/max, non-finite pixels
+//   pbrt-image diff [--json] [--clamp MAX] [--max-rmse X] A B
+//                                         RMSE, relative RMSE, largest difference; exit 1 above X
+//   pbrt-image topng IMAGE OUT.png [--exposure STOPS]
 //
-// Exit status: 0 success (diff: also when the images differ), 1 unreadable or mismatched
-// images, 2 usage error.
+// IMAGE, A and B are OpenEXR or PNG files (a PNG's sRGB values decoded to linear, as pbrt wrote
+// them). Exit status: 0 success, 1 unreadable or mismatched images or an RMSE above the
+// tolerance, 2 usage error.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "cmd/cli_numbers.h"
 #include "core/image_io.h"
 
 namespace {
@@ -21,15 +25,21 @@ namespace {
 constexpr const char* kUsage = R"(usage: pbrt-image COMMAND ...
 
 commands:
-  info IMAGE.exr                       size, display window, mean / min / max, non-finite pixels
-  diff [--json] [--clamp MAX] A.exr B.exr
+  info IMAGE                           size, display window, mean / min / max, non-finite pixels
+  diff [--json] [--clamp MAX] [--max-rmse X] A B
                                        root-mean-square error of B against A (per channel,
                                        over every pixel), relative to A's mean, and the largest
                                        difference; A is the reference. --clamp compares values
-                                       clamped to [0, MAX] (1: what a PNG shows)
-  topng IMAGE.exr OUT.png [--exposure STOPS]
-                                       8-bit sRGB PNG, values times 2^STOPS, clamped to [0, 1]
-exit status: 0 success, 1 unreadable or mismatched images, 2 usage error.
+                                       clamped to [0, MAX] (1: what a PNG shows). Exit 1 when
+                                       the RMSE is above X (default 0: identical images)
+  topng IMAGE OUT.png [--exposure STOPS]
+                                       8-bit sRGB PNG, values times 2^STOPS (-126 to 126),
+                                       clamped to [0, 1]
+IMAGE, A and B are OpenEXR or PNG files; a PNG's 8-bit sRGB values are decoded to linear
+values in [0, 1] (the inverse of what pbrt writes), so compare a PNG with an EXR under
+--clamp 1 and allow for 8-bit rounding.
+exit status: 0 success, 1 unreadable or mismatched images or an RMSE above --max-rmse,
+2 usage error.
 )";
 
 struct Summary {
@@ -59,7 +69,7 @@ Summary summarize(const pbrt::RGBImage& image) {
 }
 
 int info(const std::string& path) {
-    const pbrt::RGBImage image = pbrt::readEXR(path);
+    const pbrt::RGBImage image = pbrt::readImage(path);
     const Summary s = summarize(image);
     std::printf("%s: %d x %d pixels", path.c_str(), image.width, image.height);
     if (image.displayWidth != image.width || image.displayHeight != image.height)
@@ -70,8 +80,8 @@ int info(const std::string& path) {
     return s.nonFinite ? 1 : 0;
 }
 
-int diff(const std::string& a, const std::string& b, bool json, double clampTo) {
-    pbrt::RGBImage ref = pbrt::readEXR(a), img = pbrt::readEXR(b);
+int diff(const std::string& a, const std::string& b, bool json, double clampTo, double maxRmse) {
+    pbrt::RGBImage ref = pbrt::readImage(a), img = pbrt::readImage(b);
     if (clampTo > 0)
         for (pbrt::RGBImage* image : {&ref, &img})
             for (glm::vec3& p : image->pixels)
@@ -107,23 +117,28 @@ int diff(const std::string& a, const std::string& b, bool json, double clampTo) 
     const double meanRef = n ? sumRef / static_cast<double>(n) : 0;
     const double relative = meanRef != 0 ? rmse / std::abs(meanRef) : 0;
     const double meanAbs = n ? absolute / static_cast<double>(n) : 0;
+    const bool within = rmse <= maxRmse;
     if (json) {
         std::printf(
             "{\"rmse\": %.9g, \"relative_rmse\": %.9g, \"mean_abs\": %.9g, "
             "\"max_abs\": %.9g, \"reference_mean\": %.9g, \"pixels\": %zu, "
-            "\"pixels_differing\": %zu}\n",
-            rmse, relative, meanAbs, largest, meanRef, ref.pixels.size(), differing);
+            "\"pixels_differing\": %zu, \"max_rmse\": %.9g, \"within_tolerance\": %s}\n",
+            rmse, relative, meanAbs, largest, meanRef, ref.pixels.size(), differing, maxRmse,
+            within ? "true" : "false");
     } else {
         std::printf(
             "rmse %.6g (%.4g%% of the reference mean %.6g), mean |d| %.6g, max |d| %.6g, "
             "%zu of %zu pixels differ\n",
             rmse, 100 * relative, meanRef, meanAbs, largest, differing, ref.pixels.size());
+        std::printf("%s: rmse %.6g %s --max-rmse %.6g\n",
+                    within ? "within tolerance" : "above tolerance", rmse, within ? "<=" : ">",
+                    maxRmse);
     }
-    return 0;
+    return within ? 0 : 1;
 }
 
 int topng(const std::string& in, const std::string& out, double stops) {
-    pbrt::RGBImage image = pbrt::readEXR(in);
+    pbrt::RGBImage image = pbrt::readImage(in);
     const float scale = static_cast<float>(std::exp2(stops));
     for (glm::vec3& p : image.pixels)
         for (int c = 0; c < 3; ++c) p[c] = std::isfinite(p[c]) ? p[c] * scale : 0.0f;
@@ -131,62 +146,69 @@ int topng(const std::string& in, const std::string& out, double stops) {
     return 0;
 }
 
+int run(const std::vector<std::string>& args) {
+    using Usage = pbrt::CliUsageError;
+    if (args.empty()) throw Usage("no command given");
+    if (args[0] == "info") {
+        if (args.size() != 2) throw Usage("info takes one image");
+        return info(args[1]);
+    }
+    if (args[0] == "diff") {
+        bool json = false;
+        double clampTo = 0, maxRmse = 0;
+        std::vector<std::string> files;
+        for (size_t i = 1; i < args.size(); ++i) {
+            auto value = [&](const std::string& option) {
+                if (i + 1 >= args.size()) throw Usage("diff: " + option + " needs a number");
+                return args[++i];
+            };
+            if (args[i] == "--json") {
+                json = true;
+            } else if (args[i] == "--clamp") {
+                clampTo = pbrt::parseCliNumber(value("--clamp"), "diff: --clamp", 0,
+                                               std::numeric_limits<double>::max(), true);
+            } else if (args[i] == "--max-rmse") {
+                maxRmse = pbrt::parseCliNumber(value("--max-rmse"), "diff: --max-rmse", 0);
+            } else if (args[i].rfind("--", 0) == 0) {
+                throw Usage("diff: unknown option '" + args[i] + "'");
+            } else {
+                files.push_back(args[i]);
+            }
+        }
+        if (files.size() != 2) throw Usage("diff takes two images");
+        return diff(files[0], files[1], json, clampTo, maxRmse);
+    }
+    if (args[0] == "topng") {
+        double stops = 0;
+        std::vector<std::string> files;
+        for (size_t i = 1; i < args.size(); ++i) {
+            if (args[i] == "--exposure") {
+                if (i + 1 >= args.size()) throw Usage("topng: --exposure needs a number");
+                // 2^STOPS stays a normal float.
+                stops = pbrt::parseCliNumber(args[++i], "topng: --exposure", -126, 126);
+            } else {
+                files.push_back(args[i]);
+            }
+        }
+        if (files.size() != 2) throw Usage("topng takes an image and an output file");
+        return topng(files[0], files[1], stops);
+    }
+    throw Usage("unknown command '" + args[0] + "'");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
-    auto usage = [](const std::string& why) {
-        std::cerr << "pbrt-image: error: " << why << "\n" << kUsage;
-        return 2;
-    };
-    if (args.empty()) return usage("no command given");
-    if (args[0] == "--help" || args[0] == "-h") {
+    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
         std::cout << kUsage;
         return 0;
     }
     try {
-        if (args[0] == "info") {
-            if (args.size() != 2) return usage("info takes one image");
-            return info(args[1]);
-        }
-        if (args[0] == "diff") {
-            bool json = false;
-            double clampTo = 0;
-            std::vector<std::string> files;
-            for (size_t i = 1; i < args.size(); ++i) {
-                if (args[i] == "--json") {
-                    json = true;
-                } else if (args[i] == "--clamp") {
-                    if (i + 1 >= args.size()) return usage("--clamp needs a number");
-                    char* end = nullptr;
-                    clampTo = std::strtod(args[++i].c_str(), &end);
-                    if (*end != 0 || !(clampTo > 0) || !std::isfinite(clampTo))
-                        return usage("--clamp needs a positive number, not '" + args[i] + "'");
-                } else {
-                    files.push_back(args[i]);
-                }
-            }
-            if (files.size() != 2) return usage("diff takes two images");
-            return diff(files[0], files[1], json, clampTo);
-        }
-        if (args[0] == "topng") {
-            double stops = 0;
-            std::vector<std::string> files;
-            for (size_t i = 1; i < args.size(); ++i) {
-                if (args[i] == "--exposure") {
-                    if (i + 1 >= args.size()) return usage("--exposure needs a number");
-                    char* end = nullptr;
-                    stops = std::strtod(args[++i].c_str(), &end);
-                    if (*end != 0 || !std::isfinite(stops))
-                        return usage("--exposure needs a number, not '" + args[i] + "'");
-                } else {
-                    files.push_back(args[i]);
-                }
-            }
-            if (files.size() != 2) return usage("topng takes an image and an output file");
-            return topng(files[0], files[1], stops);
-        }
-        return usage("unknown command '" + args[0] + "'");
+        return run(args);
+    } catch (const pbrt::CliUsageError& e) {
+        std::cerr << "pbrt-image: error: " << e.what() << "\n" << kUsage;
+        return 2;
     } catch (const std::exception& e) {
         std::cerr << "pbrt-image: error: " << e.what() << "\n";
         return 1;

@@ -18,6 +18,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "cmd/cli_numbers.h"
 #include "core/image_io.h"
 #include "core/vismap.h"
 #include "prt/haar.h"
@@ -47,26 +48,7 @@ constexpr const char* kUsage = R"(usage: pbrt-prt COMMAND ...
                  coefficients (Haar files only; default all)
 )";
 
-struct Usage : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-double parseDouble(const std::string& s, const std::string& what) {
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != 0 || !std::isfinite(v))
-        throw Usage(what + " needs a number, not '" + s + "'");
-    return v;
-}
-
-long long parseInteger(const std::string& s, const std::string& what, long long lo, long long hi) {
-    char* end = nullptr;
-    const long long v = std::strtoll(s.c_str(), &end, 10);
-    if (s.empty() || *end != 0 || v < lo || v > hi)
-        throw Usage(what + " needs an integer from " + std::to_string(lo) + " to " +
-                    std::to_string(hi) + ", not '" + s + "'");
-    return v;
-}
+using Usage = pbrt::CliUsageError;
 
 std::string number(double v) {
     char buffer[32];
@@ -101,12 +83,12 @@ int transfer(const std::vector<std::string>& args) {
         if (a == "--sh") {
             if (i + 1 >= args.size()) throw Usage("transfer: --sh needs an ORDER");
             order = static_cast<int>(
-                parseInteger(args[++i], "transfer: --sh", 1, pbrt::prt::kMaxShOrder));
+                pbrt::parseCliInteger(args[++i], "transfer: --sh", 1, pbrt::prt::kMaxShOrder));
         } else if (a == "--haar") {
             haar = true;
         } else if (a == "--keep") {
             if (i + 1 >= args.size()) throw Usage("transfer: --keep needs N");
-            keep = parseInteger(args[++i], "transfer: --keep", 1, 1LL << 32);
+            keep = pbrt::parseCliInteger(args[++i], "transfer: --keep", 1, 1LL << 32);
         } else if (a == "-o") {
             if (i + 1 >= args.size()) throw Usage("transfer: -o needs a file name");
             output = args[++i];
@@ -232,23 +214,24 @@ int relight(const std::vector<std::string>& args) {
         };
         if (a == "--scale") {
             need(1);
-            scale = parseDouble(args[++i], "relight: --scale");
+            scale = pbrt::parseCliNumber(args[++i], "relight: --scale", 0);
         } else if (a == "--rotate") {
             need(4);
-            degrees = parseDouble(args[i + 1], "relight: --rotate");
-            axis = {parseDouble(args[i + 2], "relight: --rotate"),
-                    parseDouble(args[i + 3], "relight: --rotate"),
-                    parseDouble(args[i + 4], "relight: --rotate")};
+            degrees = pbrt::parseCliNumber(args[i + 1], "relight: --rotate DEG");
+            axis = {pbrt::parseCliNumber(args[i + 2], "relight: --rotate AX"),
+                    pbrt::parseCliNumber(args[i + 3], "relight: --rotate AY"),
+                    pbrt::parseCliNumber(args[i + 4], "relight: --rotate AZ")};
             i += 4;
-            if (!(glm::length(axis) > 0)) throw Usage("relight: --rotate needs a non-zero axis");
+            if (!(glm::length(axis) > 0) || !std::isfinite(glm::length(axis)))
+                throw Usage("relight: --rotate needs a non-zero axis");
         } else if (a == "--wavelets") {
             need(1);
-            wavelets = parseInteger(args[++i], "relight: --wavelets", 1, 1LL << 32);
+            wavelets = pbrt::parseCliInteger(args[++i], "relight: --wavelets", 1, 1LL << 32);
         } else if (a == "--albedo") {
             need(3);
-            albedo = {parseDouble(args[i + 1], "relight: --albedo"),
-                      parseDouble(args[i + 2], "relight: --albedo"),
-                      parseDouble(args[i + 3], "relight: --albedo")};
+            albedo = {pbrt::parseCliNumber(args[i + 1], "relight: --albedo R", 0),
+                      pbrt::parseCliNumber(args[i + 2], "relight: --albedo G", 0),
+                      pbrt::parseCliNumber(args[i + 3], "relight: --albedo B", 0)};
             i += 3;
         } else if (a.size() > 1 && a[0] == '-') {
             throw Usage("relight: unknown option '" + a + "'");

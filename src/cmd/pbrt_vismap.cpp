@@ -4,7 +4,8 @@
 //   pbrt-vismap decode FILE OUTPREFIX          one EXR per face + the unfolded cross (EXR, PNG)
 //   pbrt-vismap stats [--json] FILE...         visible fractions (exact texel weights)
 //   pbrt-vismap diff [options] A B             two files, or two directories of vismaps
-//   pbrt-vismap ply SCENE SHAPE BASE OUT.ply   per-vertex fractions of a sequence as a PLY mesh
+//   pbrt-vismap ply SCENE SHAPE BASE OUT.ply   per-vertex fractions and frame normals of a
+//                                              sequence as a PLY mesh
 //   pbrt-vismap render SCENE SHAPE BASE OUT.png  a picture of the mesh coloured by them
 //   pbrt-vismap verify MANIFEST-OR-DIR...      a sharded sequence: missing or corrupt frames
 //
@@ -27,11 +28,14 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 #include <iostream>
+#include <iterator>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "cmd/cli_numbers.h"
 #include "core/camera_util.h"
 #include "core/error.h"
 #include "core/hemicube.h"
@@ -41,6 +45,7 @@
 #include "core/shapes.h"
 #include "core/shard.h"
 #include "core/stats.h"
+#include "core/vertex_frames.h"
 #include "core/vismap.h"
 #include "core/vismap_stats.h"
 
@@ -62,15 +67,22 @@ constexpr const char* kUsage = R"(usage: pbrt-vismap COMMAND ...
                                 coverage; also their fractional texels and recorded exact
                                 fractions); --json prints one object per line per file
   diff [--max-texels N] [--max-fraction-diff X] A B
-                                compares two vismaps, or every vismap of directory A with the
-                                file of the same name in directory B, texel value by texel
-                                value (a binary map is a coverage map of 0s and 1s; with a
-                                coverage map also the largest |difference| of a texel); exit 1
-                                above tolerance (defaults: 0 texels, 0 difference: identical
-                                maps)
+                                compares two vismaps, or the vismaps of two directories by
+                                name, texel value by texel value (a binary map is a coverage
+                                map of 0s and 1s; with a coverage map also the largest
+                                |difference| of a texel). In directories only vismap files (by
+                                their first bytes) are compared; one missing from either side
+                                is counted and named. Prints a summary and a result line; exit
+                                1 above tolerance (N texels of a frame, X of either fraction;
+                                defaults 0 and 0: identical maps), for a missing or unreadable
+                                file, or when neither directory holds a vismap
   ply SCENE SHAPE BASE OUT.ply  writes the mesh of shape number SHAPE (0-based, file order) of
                                 SCENE with per-vertex visible fractions read from the sequence
-                                BASE (base.ext -> base.<vertex>.ext) as attributes and colours
+                                BASE (base.ext -> base.<vertex>.ext) as attributes and colours,
+                                and as normals the ones the frames were rendered about (SCENE's
+                                orientation); the faces are rewound if the file's winding
+                                points against them. Exit 1 if a vismap's frame has another
+                                normal (not this scene's sequence)
   render [--size WxH] [--up X Y Z] SCENE SHAPE BASE OUT.png
                                 a picture of that mesh coloured by cosine-weighted visible
                                 fraction (dark blue 0 ... yellow 1), seen from above (--up)
@@ -85,9 +97,7 @@ exit status: 0 success, 1 bad file or difference above tolerance (verify: frames
 2 usage error
 )";
 
-struct Usage : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+using Usage = pbrt::CliUsageError;
 
 std::string vec(const glm::dvec3& v) {
     char buf[128];
@@ -260,22 +270,129 @@ bool isDirectory(const std::string& path) {
     return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-std::vector<std::string> directoryFiles(const std::string& dir) {
+bool isRegularFile(const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+// Whether the file begins with the vismap magic (docs/formats.md). Directories of vismaps hold
+// other files too (run.sh's out/ has a .ply, a .png and stats.json; the seed's maps end in
+// .dat), so diff decides by content which files are vismaps and leaves the others alone.
+bool startsWithVismapMagic(const std::string& path) {
+    static const char kMagic[8] = {'\x89', 'V', 'I', 'S', 'M', 'A', 'P', '\n'};
+    std::ifstream in(path, std::ios::binary);
+    char head[8] = {};
+    return in.read(head, sizeof head) && std::memcmp(head, kMagic, sizeof kMagic) == 0;
+}
+
+// The names of the vismap files directly in `dir` (hidden files left out), sorted.
+std::vector<std::string> vismapFileNames(const std::string& dir) {
     std::vector<std::string> out;
     DIR* d = opendir(dir.c_str());
-    if (!d) throw std::runtime_error("cannot read directory '" + dir + "'");
+    if (!d)
+        throw std::runtime_error("cannot read directory '" + dir + "': " + std::strerror(errno));
     while (dirent* e = readdir(d)) {
         std::string name = e->d_name;
-        if (name != "." && name != ".." && !isDirectory(dir + "/" + name)) out.push_back(name);
+        const std::string path = dir + "/" + name;
+        if (name[0] != '.' && isRegularFile(path) && startsWithVismapMagic(path))
+            out.push_back(name);
     }
     closedir(d);
     std::sort(out.begin(), out.end());
     return out;
 }
 
-int diff(const std::vector<std::string>& args) {
+struct DiffTolerance {
     int64_t maxTexels = 0;
     double maxFraction = 0;
+};
+
+// What the pairs compared so far add up to.
+struct DiffTotals {
+    int64_t frames = 0, texels = 0, differing = 0, framesOver = 0, offSilhouette = 0;
+    double maxVisible = 0, maxCosine = 0, sumVisible = 0, sumCosine = 0;
+    // Texels compare by value (vismapTexelValue): a binary map is a coverage map of 0s and 1s.
+    // Where a coverage map takes part, the largest |difference| of a texel is reported too.
+    bool anyCoverage = false;
+    double maxTexelDiff = 0;
+};
+
+// Compares one pair of files, adding to the totals; throws if either cannot be read or the two
+// are different kinds of map.
+void diffPair(const std::string& a, const std::string& b, const DiffTolerance& tolerance,
+              DiffTotals& t) {
+    Vismap ma = pbrt::readVismapFile(a), mb = pbrt::readVismapFile(b);
+    if (ma.header.frameType != mb.header.frameType || ma.header.width != mb.header.width ||
+        ma.header.height != mb.header.height)
+        throw std::runtime_error("'" + a + "' and '" + b +
+                                 "' are different kinds of vismap (frame type or resolution)");
+    const bool coverage = isCoverage(ma) || isCoverage(mb);
+    t.anyCoverage = t.anyCoverage || coverage;
+    int64_t d = 0, off = 0;
+    double maxDiff = 0;
+    const int W = static_cast<int>(ma.header.width), H = static_cast<int>(ma.header.height);
+    auto value = [&](const Vismap& m, size_t f, int i, int j) {
+        return pbrt::vismapTexelValue(m, static_cast<int>(f), static_cast<size_t>(j) * W + i);
+    };
+    // A texel lies on a silhouette when its 3x3 neighbourhood on the face is not uniform in
+    // one of the maps (texels at a face's edge count as on it: the neighbour is elsewhere).
+    auto onSilhouette = [&](const Vismap& m, size_t f, int i, int j) {
+        const double v = value(m, f, i, j);
+        for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di) {
+                int x = i + di, y = j + dj;
+                if (x < 0 || y < 0 || x >= W || y >= H) return true;
+                if (value(m, f, x, y) != v) return true;
+            }
+        return false;
+    };
+    for (size_t f = 0; f < ma.header.faceCount; ++f)
+        for (int j = 0; j < H; ++j)
+            for (int i = 0; i < W; ++i) {
+                const double va = value(ma, f, i, j), vb = value(mb, f, i, j);
+                if (va == vb) continue;
+                ++d;
+                maxDiff = std::max(maxDiff, std::abs(va - vb));
+                if (!onSilhouette(ma, f, i, j) && !onSilhouette(mb, f, i, j)) ++off;
+            }
+    t.maxTexelDiff = std::max(t.maxTexelDiff, maxDiff);
+    t.offSilhouette += off;
+    pbrt::VisibleFractions fa = pbrt::visibleFractions(ma), fb = pbrt::visibleFractions(mb);
+    double dv = std::abs(fa.visible - fb.visible),
+           dc = std::abs(fa.cosineWeighted - fb.cosineWeighted);
+    ++t.frames;
+    t.texels += static_cast<int64_t>(ma.header.faceCount) * W * H;
+    t.differing += d;
+    t.maxVisible = std::max(t.maxVisible, dv);
+    t.maxCosine = std::max(t.maxCosine, dc);
+    t.sumVisible += dv;
+    t.sumCosine += dc;
+    bool over = d > tolerance.maxTexels || dv > tolerance.maxFraction || dc > tolerance.maxFraction;
+    t.framesOver += over;
+    if (d > 0) {
+        char buf[128];
+        if (coverage)
+            std::snprintf(buf, sizeof buf,
+                          "%lld texels differ (by at most %.3g), fractions differ by %.3g / "
+                          "%.3g",
+                          static_cast<long long>(d), maxDiff, dv, dc);
+        else
+            std::snprintf(buf, sizeof buf, "%lld texels differ, fractions differ by %.3g / %.3g",
+                          static_cast<long long>(d), dv, dc);
+        std::cout << a << " vs " << b << ": " << buf << (over ? " (above tolerance)" : "") << "\n";
+    }
+}
+
+// The names a directory lacks, at most 20 of them, then how many more.
+void listMissing(const std::string& dir, const std::vector<std::string>& names) {
+    if (names.empty()) return;
+    std::cout << names.size() << " vismap file(s) missing from " << dir << ":\n";
+    for (size_t k = 0; k < names.size() && k < 20; ++k) std::cout << "  " << names[k] << "\n";
+    if (names.size() > 20) std::cout << "  ... and " << names.size() - 20 << " more\n";
+}
+
+int diff(const std::vector<std::string>& args) {
+    DiffTolerance tolerance;
     std::vector<std::string> paths;
     for (size_t i = 0; i < args.size(); ++i) {
         auto value = [&](const char* flag) {
@@ -283,109 +400,88 @@ int diff(const std::vector<std::string>& args) {
             return args[++i];
         };
         if (args[i] == "--max-texels")
-            maxTexels = std::stoll(value("--max-texels"));
+            tolerance.maxTexels = pbrt::parseCliInteger(value("--max-texels"), "diff: --max-texels",
+                                                        0, std::numeric_limits<int64_t>::max());
         else if (args[i] == "--max-fraction-diff")
-            maxFraction = std::stod(value("--max-fraction-diff"));
+            tolerance.maxFraction = pbrt::parseCliNumber(value("--max-fraction-diff"),
+                                                         "diff: --max-fraction-diff", 0, 1);
+        else if (args[i].rfind("--", 0) == 0)
+            throw Usage("diff: unknown option '" + args[i] + "'");
         else
             paths.push_back(args[i]);
     }
     if (paths.size() != 2) throw Usage("diff needs two files or two directories");
+    // Two directories, or two files (a directory beside a file is read as a file and named as
+    // unreadable, as any other path that is not a vismap).
+    const bool directories = isDirectory(paths[0]) && isDirectory(paths[1]);
+    // Every vismap of either directory is compared with the file of the same name in the
+    // other; one without a file of that name there is missing, whichever side lacks it.
     std::vector<std::pair<std::string, std::string>> pairs;
-    if (isDirectory(paths[0]) && isDirectory(paths[1])) {
-        for (const std::string& name : directoryFiles(paths[0]))
-            pairs.emplace_back(paths[0] + "/" + name, paths[1] + "/" + name);
+    std::vector<std::string> missingFromA, missingFromB;
+    if (directories) {
+        const std::vector<std::string> inA = vismapFileNames(paths[0]),
+                                       inB = vismapFileNames(paths[1]);
+        std::vector<std::string> names;
+        std::set_union(inA.begin(), inA.end(), inB.begin(), inB.end(), std::back_inserter(names));
+        for (const std::string& name : names) {
+            const std::string a = paths[0] + "/" + name, b = paths[1] + "/" + name;
+            const bool hasA = isRegularFile(a), hasB = isRegularFile(b);
+            if (hasA && hasB)
+                pairs.emplace_back(a, b);
+            else
+                (hasA ? missingFromB : missingFromA).push_back(name);
+        }
     } else {
         pairs.emplace_back(paths[0], paths[1]);
     }
-    int64_t texels = 0, differing = 0, framesOver = 0, offSilhouette = 0;
-    double maxVisible = 0, maxCosine = 0, sumVisible = 0, sumCosine = 0;
-    // Texels compare by value (vismapTexelValue): a binary map is a coverage map of 0s and 1s.
-    // Where a coverage map takes part, the largest |difference| of a texel is reported too.
-    bool anyCoverage = false;
-    double maxTexelDiff = 0;
+    DiffTotals t;
+    int64_t unreadable = 0;
     for (const auto& [a, b] : pairs) {
-        Vismap ma = pbrt::readVismapFile(a), mb = pbrt::readVismapFile(b);
-        if (ma.header.frameType != mb.header.frameType || ma.header.width != mb.header.width ||
-            ma.header.height != mb.header.height)
-            throw std::runtime_error("'" + a + "' and '" + b +
-                                     "' are different kinds of vismap (frame type or resolution)");
-        const bool coverage = isCoverage(ma) || isCoverage(mb);
-        anyCoverage = anyCoverage || coverage;
-        int64_t d = 0, off = 0;
-        double maxDiff = 0;
-        const int W = static_cast<int>(ma.header.width), H = static_cast<int>(ma.header.height);
-        auto value = [&](const Vismap& m, size_t f, int i, int j) {
-            return pbrt::vismapTexelValue(m, static_cast<int>(f), static_cast<size_t>(j) * W + i);
-        };
-        // A texel lies on a silhouette when its 3x3 neighbourhood on the face is not uniform in
-        // one of the maps (texels at a face's edge count as on it: the neighbour is elsewhere).
-        auto onSilhouette = [&](const Vismap& m, size_t f, int i, int j) {
-            const double v = value(m, f, i, j);
-            for (int dj = -1; dj <= 1; ++dj)
-                for (int di = -1; di <= 1; ++di) {
-                    int x = i + di, y = j + dj;
-                    if (x < 0 || y < 0 || x >= W || y >= H) return true;
-                    if (value(m, f, x, y) != v) return true;
-                }
-            return false;
-        };
-        for (size_t f = 0; f < ma.header.faceCount; ++f)
-            for (int j = 0; j < H; ++j)
-                for (int i = 0; i < W; ++i) {
-                    const double va = value(ma, f, i, j), vb = value(mb, f, i, j);
-                    if (va == vb) continue;
-                    ++d;
-                    maxDiff = std::max(maxDiff, std::abs(va - vb));
-                    if (!onSilhouette(ma, f, i, j) && !onSilhouette(mb, f, i, j)) ++off;
-                }
-        maxTexelDiff = std::max(maxTexelDiff, maxDiff);
-        offSilhouette += off;
-        pbrt::VisibleFractions fa = pbrt::visibleFractions(ma), fb = pbrt::visibleFractions(mb);
-        double dv = std::abs(fa.visible - fb.visible),
-               dc = std::abs(fa.cosineWeighted - fb.cosineWeighted);
-        texels += static_cast<int64_t>(ma.header.faceCount) * W * H;
-        differing += d;
-        maxVisible = std::max(maxVisible, dv);
-        maxCosine = std::max(maxCosine, dc);
-        sumVisible += dv;
-        sumCosine += dc;
-        bool over = d > maxTexels || dv > maxFraction || dc > maxFraction;
-        framesOver += over;
-        if (d > 0) {
-            char buf[128];
-            if (coverage)
-                std::snprintf(buf, sizeof buf,
-                              "%lld texels differ (by at most %.3g), fractions differ by %.3g / "
-                              "%.3g",
-                              static_cast<long long>(d), maxDiff, dv, dc);
-            else
-                std::snprintf(buf, sizeof buf,
-                              "%lld texels differ, fractions differ by %.3g / %.3g",
-                              static_cast<long long>(d), dv, dc);
-            std::cout << a << " vs " << b << ": " << buf << (over ? " (above tolerance)" : "")
-                      << "\n";
+        try {
+            diffPair(a, b, tolerance, t);
+        } catch (const std::exception& e) {  // counted, and the other pairs still compared
+            std::cerr << "pbrt-vismap: error: " << e.what() << "\n";
+            ++unreadable;
         }
     }
     char buf[320];
     std::snprintf(buf, sizeof buf,
-                  "%zu frame(s): %lld of %lld texels differ (%.4f%%), %lld of them off any "
+                  "%lld frame(s): %lld of %lld texels differ (%.4f%%), %lld of them off any "
                   "silhouette; visible fraction differs by at most %.3g (mean %.3g), "
                   "cosine-weighted by at most %.3g (mean %.3g)",
-                  pairs.size(), static_cast<long long>(differing), static_cast<long long>(texels),
-                  texels ? 100.0 * differing / texels : 0.0, static_cast<long long>(offSilhouette),
-                  maxVisible, pairs.empty() ? 0.0 : sumVisible / pairs.size(), maxCosine,
-                  pairs.empty() ? 0.0 : sumCosine / pairs.size());
+                  static_cast<long long>(t.frames), static_cast<long long>(t.differing),
+                  static_cast<long long>(t.texels), t.texels ? 100.0 * t.differing / t.texels : 0.0,
+                  static_cast<long long>(t.offSilhouette), t.maxVisible,
+                  t.frames ? t.sumVisible / t.frames : 0.0, t.maxCosine,
+                  t.frames ? t.sumCosine / t.frames : 0.0);
     std::cout << buf;
-    if (anyCoverage) {
-        std::snprintf(buf, sizeof buf, "; a texel differs by at most %.3g", maxTexelDiff);
+    if (t.anyCoverage) {
+        std::snprintf(buf, sizeof buf, "; a texel differs by at most %.3g", t.maxTexelDiff);
         std::cout << buf;
     }
     std::cout << "\n";
-    if (framesOver > 0) {
-        std::cout << framesOver << " frame(s) above tolerance\n";
-        return 1;
+    listMissing(paths[0], missingFromA);
+    listMissing(paths[1], missingFromB);
+    std::vector<std::string> failures;
+    if (t.framesOver > 0)
+        failures.push_back(std::to_string(t.framesOver) + " frame(s) above tolerance");
+    if (!missingFromA.empty())
+        failures.push_back(std::to_string(missingFromA.size()) + " missing from " + paths[0]);
+    if (!missingFromB.empty())
+        failures.push_back(std::to_string(missingFromB.size()) + " missing from " + paths[1]);
+    if (unreadable > 0)
+        failures.push_back(std::to_string(unreadable) +
+                           " pair(s) unreadable or of different kinds");
+    if (pairs.empty() && failures.empty())
+        failures.push_back("no vismap file in " + paths[0] + " or " + paths[1]);
+    if (failures.empty()) {
+        std::cout << "result: the same within tolerance (" << t.frames << " frame(s))\n";
+        return 0;
     }
-    return 0;
+    std::cout << "result: different: ";
+    for (size_t k = 0; k < failures.size(); ++k) std::cout << (k ? ", " : "") << failures[k];
+    std::cout << "\n";
+    return 1;
 }
 
 // A perceptually ordered ramp from dark blue (0) through teal and green to yellow (1).
@@ -409,7 +505,34 @@ struct VertexResults {
     std::vector<glm::vec3> positions;
     std::vector<uint32_t> indices;
     std::vector<pbrt::VisibleFractions> fractions;
+    // The normal each frame was rendered about: the sequence renderer's own vertexPlacements
+    // with the scene's "orientation" (hemicube cameras view along it, hemisphere cameras have it
+    // as up); (0, 0, 0) for a vertex with no normal.
+    std::vector<glm::dvec3> normals;
+    std::string orientation;  // "auto", "file" or "flip", as the scene gives it
+    // Whether the faces were reversed from the scene file's winding to agree with the normals,
+    // and how many faces still disagree with them (a fold, a crease of the normals).
+    bool rewound = false;
+    size_t facesDisagreeing = 0;
 };
+
+// The orientation the scene's sequence_renderer was given ("auto" where it names none).
+std::string sceneOrientation(const pbrt::SceneDescription& d, pbrt::NormalOrientation* out) {
+    std::string name = "auto";
+    if (d.renderer.name == "sequence_renderer")
+        name = d.renderer.params.getString("orientation", "auto");
+    if (!pbrt::parseNormalOrientation(name, out))
+        pbrt::throwSceneError(
+            d.renderer.location,
+            "'string orientation' must be \"auto\", \"file\" or \"flip\", not \"" + name + "\"");
+    return name;
+}
+
+// Whether the vismap's frame was rendered about `normal`: its view (hemicube cameras) or up
+// (hemisphere cameras) is that unit vector, to rounding.
+bool frameUsesNormal(const pbrt::VismapHeader& h, const glm::dvec3& normal) {
+    return glm::dot(h.view, normal) > 1 - 1e-9 || glm::dot(h.up, normal) > 1 - 1e-9;
+}
 
 VertexResults loadVertexResults(const std::string& scenePath, int shape, const std::string& base) {
     pbrt::Diagnostics quiet([](const std::string&) {});
@@ -432,6 +555,31 @@ VertexResults loadVertexResults(const std::string& scenePath, int shape, const s
         for (double v : d.shapes[shape].params.find("indices")->numbers)
             r.indices.push_back(static_cast<uint32_t>(v));
     }
+    pbrt::VertexFrameOptions frameOptions;
+    r.orientation = sceneOrientation(d, &frameOptions.orientation);
+    const std::vector<pbrt::VertexPlacement> placements =
+        pbrt::vertexPlacements(g, shape, frameOptions, d.renderer.location);
+    r.normals.resize(n);
+    for (size_t v = 0; v < n; ++v)
+        r.normals[v] = placements[v].skip ? glm::dvec3(0.0) : placements[v].view;
+    // The winding that agrees with the normals: the scene file's, or reversed where its faces
+    // (area-weighted) point against them, as for a mesh wound inwards whose normals the
+    // renderer turned outwards (orientation "auto" or "flip").
+    auto agreement = [&](size_t t) {
+        const glm::dvec3 a(r.positions[r.indices[t]]), b(r.positions[r.indices[t + 1]]),
+            c(r.positions[r.indices[t + 2]]);
+        return glm::dot(
+            glm::cross(b - a, c - a),
+            r.normals[r.indices[t]] + r.normals[r.indices[t + 1]] + r.normals[r.indices[t + 2]]);
+    };
+    double total = 0;
+    for (size_t t = 0; t + 2 < r.indices.size(); t += 3) total += agreement(t);
+    r.rewound = total < 0;
+    if (r.rewound)
+        for (size_t t = 0; t + 2 < r.indices.size(); t += 3)
+            std::swap(r.indices[t + 1], r.indices[t + 2]);
+    for (size_t t = 0; t + 2 < r.indices.size(); t += 3) r.facesDisagreeing += agreement(t) < 0;
+
     r.fractions.resize(n);
     size_t missing = 0;
     for (size_t v = 0; v < n; ++v) {
@@ -442,7 +590,17 @@ VertexResults loadVertexResults(const std::string& scenePath, int shape, const s
             ++missing;
             continue;
         }
-        r.fractions[v] = pbrt::recordedOrSummedFractions(pbrt::readVismapFile(path));
+        const Vismap map = pbrt::readVismapFile(path);
+        // Fractions measured about other normals (another scene, shape or orientation than
+        // this run's) would be shown on the wrong side of the surface.
+        if (!frameUsesNormal(map.header, r.normals[v]))
+            throw std::runtime_error(
+                "'" + path + "' was rendered with view " + vec(map.header.view) + " and up " +
+                vec(map.header.up) + ", but vertex " + std::to_string(v) + " of shape " +
+                std::to_string(shape) + " of '" + scenePath + "' has the normal " +
+                vec(r.normals[v]) + " (orientation \"" + r.orientation +
+                "\"): the files are not this scene's sequence");
+        r.fractions[v] = pbrt::recordedOrSummedFractions(map);
     }
     if (missing == n) throw std::runtime_error("no vismap files " + base + " (base.<vertex>.ext)");
     if (missing > 0)
@@ -458,20 +616,32 @@ glm::vec3 fractionColour(double f) {
 int ply(const std::string& scenePath, int shape, const std::string& base, const std::string& out) {
     VertexResults r = loadVertexResults(scenePath, shape, base);
     const size_t n = r.positions.size();
+    const size_t faces = r.indices.size() / 3;
     std::ostringstream s;
     s << "ply\nformat binary_little_endian 1.0\ncomment pbrt-vismap: per-vertex visible "
          "fractions of "
-      << base << "\nelement vertex " << n
+      << base
+      << "\ncomment normals: nx ny nz is the normal each vertex's frame was rendered "
+         "about (orientation \""
+      << r.orientation << "\"; 0 0 0 where a vertex has no normal and no frame)\n"
+      << "comment winding: "
+      << (r.rewound ? "reversed from the scene file's, to agree with the normals"
+                    : "the scene file's, which agrees with the normals")
+      << "; " << r.facesDisagreeing << " of " << faces << " faces point against them\n"
+      << "element vertex " << n
       << "\nproperty float x\nproperty float y\nproperty float z\n"
+         "property float nx\nproperty float ny\nproperty float nz\n"
          "property uchar red\nproperty uchar green\nproperty uchar blue\n"
          "property float visible_fraction\nproperty float cosine_weighted_visible_fraction\n"
          "element face "
-      << r.indices.size() / 3 << "\nproperty list uchar int vertex_indices\nend_header\n";
+      << faces << "\nproperty list uchar int vertex_indices\nend_header\n";
     auto put = [&](const void* p, size_t size) {  // the host is little-endian (x86-64, arm64)
         s.write(static_cast<const char*>(p), static_cast<std::streamsize>(size));
     };
     for (size_t v = 0; v < n; ++v) {
         put(&r.positions[v], 12);
+        const glm::vec3 normal(r.normals[v]);
+        put(&normal, 12);
         glm::vec3 c = fractionColour(r.fractions[v].cosineWeighted);
         uint8_t rgb[3] = {static_cast<uint8_t>(std::lround(c.x * 255)),
                           static_cast<uint8_t>(std::lround(c.y * 255)),
@@ -490,7 +660,9 @@ int ply(const std::string& scenePath, int shape, const std::string& base, const 
         put(idx, 12);
     }
     pbrt::writeFileAtomically(out, s.str());
-    std::cout << "wrote " << out << " (" << n << " vertices)\n";
+    std::cout << "wrote " << out << " (" << n << " vertices, normals of orientation \""
+              << r.orientation << "\"" << (r.rewound ? ", faces rewound to agree with them" : "")
+              << ")\n";
     return 0;
 }
 
@@ -773,9 +945,9 @@ int run(const std::vector<std::string>& a) {
     }
     if (cmd == "decode") {
         int scale = 1;
-        if (rest.size() == 4 && rest[0] == "--scale") {
-            scale = std::atoi(rest[1].c_str());
-            if (scale < 1 || scale > 64) throw Usage("decode: --scale needs 1 to 64");
+        if (!rest.empty() && rest[0] == "--scale") {
+            if (rest.size() < 2) throw Usage("decode: --scale needs a value");
+            scale = static_cast<int>(pbrt::parseCliInteger(rest[1], "decode: --scale", 1, 64));
             rest.erase(rest.begin(), rest.begin() + 2);
         }
         if (rest.size() != 2) throw Usage("decode needs [--scale N] FILE OUTPREFIX");
@@ -797,31 +969,41 @@ int run(const std::vector<std::string>& a) {
         glm::dvec3 up(0, 1, 0);
         std::vector<std::string> positional;
         for (size_t i = 0; i < rest.size(); ++i) {
-            if (rest[i] == "--size" && i + 1 < rest.size()) {
-                if (std::sscanf(rest[++i].c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
-                    height < 1 || width > 8192 || height > 8192)
-                    throw Usage("render: --size needs WxH, for example 640x480");
-            } else if (rest[i] == "--up" && i + 3 < rest.size()) {
-                up = {std::stod(rest[i + 1]), std::stod(rest[i + 2]), std::stod(rest[i + 3])};
+            if (rest[i] == "--size") {
+                if (i + 1 >= rest.size()) throw Usage("render: --size needs WxH");
+                const std::string& size = rest[++i];
+                const size_t x = size.find('x');
+                if (x == std::string::npos)
+                    throw Usage("render: --size needs WxH, for example 640x480, not '" + size +
+                                "'");
+                width = static_cast<int>(
+                    pbrt::parseCliInteger(size.substr(0, x), "render: --size width", 1, 8192));
+                height = static_cast<int>(
+                    pbrt::parseCliInteger(size.substr(x + 1), "render: --size height", 1, 8192));
+            } else if (rest[i] == "--up") {
+                if (i + 3 >= rest.size()) throw Usage("render: --up needs X Y Z");
+                up = {pbrt::parseCliNumber(rest[i + 1], "render: --up X"),
+                      pbrt::parseCliNumber(rest[i + 2], "render: --up Y"),
+                      pbrt::parseCliNumber(rest[i + 3], "render: --up Z")};
                 i += 3;
-                if (!(glm::length(up) > 0)) throw Usage("render: --up needs a non-zero vector");
+                if (!(glm::length(up) > 0) || !std::isfinite(glm::length(up)))
+                    throw Usage("render: --up needs a non-zero vector");
+            } else if (rest[i].rfind("--", 0) == 0) {
+                throw Usage("render: unknown option '" + rest[i] + "'");
             } else {
                 positional.push_back(rest[i]);
             }
         }
         if (positional.size() != 4) throw Usage("render needs SCENE SHAPE BASE OUT.png");
-        char* end = nullptr;
-        long shape = std::strtol(positional[1].c_str(), &end, 10);
-        if (*end != 0 || shape < 0) throw Usage("render: SHAPE must be a shape number");
-        return render(positional[0], static_cast<int>(shape), positional[2], positional[3], width,
-                      height, up);
+        const int shape = static_cast<int>(pbrt::parseCliInteger(positional[1], "render: SHAPE", 0,
+                                                                 std::numeric_limits<int>::max()));
+        return render(positional[0], shape, positional[2], positional[3], width, height, up);
     }
     if (cmd == "ply") {
         if (rest.size() != 4) throw Usage("ply needs SCENE SHAPE BASE OUT.ply");
-        char* end = nullptr;
-        long shape = std::strtol(rest[1].c_str(), &end, 10);
-        if (*end != 0 || shape < 0) throw Usage("ply: SHAPE must be a shape number");
-        return ply(rest[0], static_cast<int>(shape), rest[2], rest[3]);
+        const int shape = static_cast<int>(
+            pbrt::parseCliInteger(rest[1], "ply: SHAPE", 0, std::numeric_limits<int>::max()));
+        return ply(rest[0], shape, rest[2], rest[3]);
     }
     throw Usage("unknown command '" + cmd + "'");
 }

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -237,14 +238,96 @@ void writePNG(const std::string& path, const RGBImage& image) {
     commitTemporary(temporary, path);
 }
 
-void writeImage(const std::string& path, const RGBImage& image) {
-    std::string lower = path;
-    std::transform(lower.begin(), lower.end(), lower.begin(),
+namespace {
+
+// The extension after the last '.' of the file name, lower case ("" for none).
+std::string lowerExtension(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    const size_t dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (lower.size() >= 4 && lower.compare(lower.size() - 4, 4, ".png") == 0)
+    return ext;
+}
+
+}  // namespace
+
+std::string imageExtensionProblem(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    if (ext == "exr" || ext == "png") return "";
+    return (ext.empty() ? std::string("it has no extension") : "it ends in '." + ext + "'") +
+           "; images are written as OpenEXR (.exr) or PNG (.png), chosen by the extension";
+}
+
+namespace {
+// The sRGB decoding, the inverse of toSRGB8's encoding.
+float fromSRGB8(uint8_t byte) {
+    const float v = byte / 255.0f;
+    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+}  // namespace
+
+RGBImage readPNG(const std::string& path) {
+    png_image png;
+    std::memset(&png, 0, sizeof png);
+    png.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&png, path.c_str()))
+        throw std::runtime_error("cannot read '" + path + "': " + png.message);
+    // 8-bit sRGB whatever the file holds (libpng converts grey, palettes, 16 bits and other
+    // gammas); alpha is composited onto the buffer, which starts black.
+    png.format = PNG_FORMAT_RGB;
+    std::vector<uint8_t> bytes(PNG_IMAGE_SIZE(png), 0);
+    if (!png_image_finish_read(&png, nullptr, bytes.data(), 0, nullptr)) {
+        const std::string message = png.message;
+        png_image_free(&png);
+        throw std::runtime_error("cannot read '" + path + "': " + message);
+    }
+    RGBImage image;
+    image.width = image.displayWidth = static_cast<int>(png.width);
+    image.height = image.displayHeight = static_cast<int>(png.height);
+    image.pixels.resize(static_cast<size_t>(image.width) * image.height);
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        image.pixels[i] = glm::vec3(fromSRGB8(bytes[3 * i]), fromSRGB8(bytes[3 * i + 1]),
+                                    fromSRGB8(bytes[3 * i + 2]));
+    return image;
+}
+
+RGBImage readImage(const std::string& path) {
+    static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    std::ifstream in(path, std::ios::binary);
+    unsigned char head[8] = {};
+    if (in.read(reinterpret_cast<char*>(head), sizeof head) &&
+        std::memcmp(head, kSignature, sizeof head) == 0)
+        return readPNG(path);
+    return readEXR(path);
+}
+
+void writeImage(const std::string& path, const RGBImage& image) {
+    const std::string problem = imageExtensionProblem(path);
+    if (!problem.empty()) throw std::runtime_error("cannot write '" + path + "': " + problem);
+    if (lowerExtension(path) == "png")
         writePNG(path, image);
     else
         writeEXR(path, image);
+}
+
+std::string outputPathProblem(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) return "'" + path + "' is a directory";
+    fs::path dir = fs::path(path).parent_path();
+    if (dir.empty()) dir = ".";
+    const std::string shown = "'" + dir.string() + "'";
+    ec.clear();
+    const fs::file_status status = fs::status(dir, ec);
+    if (status.type() == fs::file_type::not_found)
+        return "the directory " + shown + " does not exist";
+    if (ec) return "the directory " + shown + " cannot be read: " + ec.message();
+    if (status.type() != fs::file_type::directory) return shown + " is not a directory";
+    if (access(dir.c_str(), W_OK | X_OK) != 0)
+        return "the directory " + shown + " is not writable: " + std::strerror(errno);
+    return "";
 }
 
 std::string insertFileSuffix(const std::string& path, const std::string& suffix) {

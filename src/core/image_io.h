@@ -23,8 +23,24 @@ void writeEXR(const std::string& path, const RGBImage& image);
 RGBImage readEXR(const std::string& path);
 // 8-bit sRGB PNG: values clamped to [0,1] and sRGB-encoded (display window ignored).
 void writePNG(const std::string& path, const RGBImage& image);
-// writePNG for paths ending in .png (any case), writeEXR otherwise.
+// Any PNG libpng reads (grey, palette, 16-bit, with alpha: composited onto black), decoded
+// from sRGB to linear values in [0, 1], the inverse of writePNG's encoding: a PNG that writePNG
+// wrote reads back as the image clamped to [0, 1], to 8-bit rounding. Throws
+// std::runtime_error with the path and the reason on failure.
+RGBImage readPNG(const std::string& path);
+// readPNG for a file that starts with the PNG signature, readEXR otherwise.
+RGBImage readImage(const std::string& path);
+// writePNG for paths ending in .png, writeEXR for .exr (any case); any other extension throws
+// (imageExtensionProblem), so no file ever holds a format its name does not say.
 void writeImage(const std::string& path, const RGBImage& image);
+// "" when writeImage writes path's extension, else why not ("it ends in '.jpg'; images are
+// written as OpenEXR (.exr) or PNG (.png), chosen by the extension").
+std::string imageExtensionProblem(const std::string& path);
+
+// Checked before rendering, so a long render does not fail at its end: "" when a file can be
+// created at path (its directory exists, is a directory and is writable, and path is not a
+// directory), else the reason, naming the directory.
+std::string outputPathProblem(const std::string& path);
 
 // Writes bytes atomically: an unnamed file (O_TMPFILE) linked in under the final name once
 // complete, or a temporary beside the target renamed over it (a name that exists already, a file

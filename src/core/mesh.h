@@ -92,7 +92,7 @@ struct Geometry {
     Bounds3 bounds() const;
     // The surfaces only: the vertices some triangle uses, and every quadric. What scales the
     // frames' normal offset, the accelerators' normalization and the GL path's origin: a vertex
-    // no triangle uses (the bunny has 96) is no geometry and must not change any map.
+    // no triangle uses (the bunny has 1,113) is no geometry and must not change any map.
     Bounds3 surfaceBounds() const;
 };
 

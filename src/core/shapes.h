@@ -16,7 +16,8 @@
 //   loopsubdiv    integer levels (v4) / nlevels (v2), default 3; point3 P; integer indices
 //   sphere        float radius 1, zmin -radius, zmax radius, phimax 360 (degrees)
 //   disk          float height 0, radius 1, innerradius 0, phimax 360 (degrees)
-// Any other type (cylinder, cone, curve, ...) is not built: one warning per type.
+// The other pbrt shapes (cylinder, cone, curve, ...) are not built: one warning per type. Any
+// other type is a SceneError at the shape, with the closest names suggested.
 #pragma once
 
 #include <string>
@@ -37,10 +38,12 @@ struct GeometryBuildOptions {
 };
 
 // Builds world-space geometry for every shape of the scene (world shapes, then object
-// instances flattened with instanceToWorld * objectToWorld). Unsupported shape types are kept
-// out of the geometry with ONE warning per type ("shape 'cylinder' is not supported; it is
-// kept as a description and not rendered"). Throws SceneError (with the parameter's location)
-// for bad data. Each object is built once, the first time an instance uses it, and then
+// instances flattened with instanceToWorld * objectToWorld). pbrt shape types this build does
+// not render are kept out of the geometry with ONE warning per type ("shape 'cylinder' is not
+// supported by this build; it is kept as a description and not rendered"). Throws SceneError
+// (with the parameter's location) for bad data, and at the shape for a type that is not a
+// pbrt shape at all ("unknown shape 'trianglemsh'; did you mean 'trianglemesh'?"), in objects
+// never instanced too. Each object is built once, the first time an instance uses it, and then
 // transformed for each instance (its files are read once).
 Geometry buildGeometry(const SceneDescription& scene, Diagnostics& diag,
                        std::vector<std::string>* filesRead = nullptr,

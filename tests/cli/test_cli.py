@@ -217,5 +217,152 @@ class Rendering(unittest.TestCase):
                           "'perspective'; did you mean 'fov'?", r.stderr)
 
 
+# A whole-face integrator (it writes the vismaps itself) with film_noop, as the seed's
+# fastHemicube.pbrt: @INTEGRATOR@ and @PARAMS@ are filled in.
+WHOLE_FACE_SCENE = """Film "film_noop"
+Sampler "hemicube_sampler" "integer xresolution" 1 "integer yresolution" 1
+Camera "hemicube_camera"
+SurfaceIntegrator "@INTEGRATOR@" @PARAMS@
+WorldBegin
+Shape "trianglemesh" "integer indices" [0 1 2] "point P" [-1 -1 1  1 -1 1  0 1 1]
+WorldEnd
+"""
+WHOLE_FACE_INTEGRATORS = ["exact_visibility", "opengl_hemicube_visibility_fast",
+                          "opengl_hemicube_visibility_fast_global"]
+
+
+def whole_face_scene(integrator, params=""):
+    camera = "hemicube_camera_global" if integrator.endswith("_global") else "hemicube_camera"
+    return (WHOLE_FACE_SCENE.replace("@INTEGRATOR@", integrator).replace("@PARAMS@", params)
+            .replace('"hemicube_camera"', '"%s"' % camera))
+
+
+class NothingSilentlyIgnored(unittest.TestCase):
+    """Issue 17: a misspelt shape, an output setting nothing uses and an output file that cannot
+    be written stop the run (and --check) with a message, instead of a run that exits 0 having
+    done something else."""
+
+    def write_scene(self, tmp, text, name="scene.pbrt"):
+        path = os.path.join(tmp, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def assertRefused(self, args, tmp, status, pattern, words):
+        """The run and --check both exit with status, the first line matching pattern, words
+        in the message, and nothing written."""
+        for check in ([], ["--check"]):
+            with self.subTest(args=args, check=check):
+                before = sorted(os.listdir(tmp))
+                r = run(check + args, cwd=tmp)
+                self.assertEqual(r.returncode, status, r.stderr)
+                self.assertRegex(r.stderr.splitlines()[0], pattern)
+                self.assertIn(words, r.stderr)
+                self.assertEqual(sorted(os.listdir(tmp)), before)
+
+    def test_unknown_shape_is_an_error_with_a_suggestion(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            scene = self.write_scene(tmp, SMALL_SCENE.replace('"trianglemesh"', '"trianglemsh"'))
+            self.assertRefused([scene], tmp, 1, re.escape(scene) + r":6:1: error: ",
+                               "unknown shape 'trianglemsh'; did you mean 'trianglemesh'?")
+            # A pbrt shape this build does not render stays a warning that says so.
+            scene = self.write_scene(tmp, SMALL_SCENE.replace(
+                "WorldEnd", 'Shape "hyperboloid"\nWorldEnd'), "hyperboloid.pbrt")
+            r = run(["--check", scene], cwd=tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn(":7:1: warning: shape 'hyperboloid' is not supported by this build; "
+                          "it is kept as a description and not rendered", r.stderr)
+
+    def test_outfile_and_resolution_take_effect_with_whole_face_integrators(self):
+        for integrator in WHOLE_FACE_INTEGRATORS:
+            with self.subTest(integrator=integrator), tempfile.TemporaryDirectory() as tmp:
+                given = self.write_scene(tmp, whole_face_scene(
+                    integrator, '"string filename" "given.vismap" "integer xresolution" 16 '
+                    '"integer yresolution" 16'), "given.pbrt")
+                r = run(["--quiet", given], cwd=tmp)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                # The same maps, named and sized from the command line instead: byte-identical.
+                plain = self.write_scene(tmp, whole_face_scene(integrator), "plain.pbrt")
+                r = run(["--outfile", "cli.vismap", "--resolution", "16x16", plain], cwd=tmp)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertIn("pbrt: wrote cli.vismap", r.stdout)
+                self.assertEqual(sorted(f for f in os.listdir(tmp) if f.endswith(".vismap")),
+                                 ["cli.vismap", "given.vismap"])
+                with open(os.path.join(tmp, "given.vismap"), "rb") as a, \
+                        open(os.path.join(tmp, "cli.vismap"), "rb") as b:
+                    self.assertEqual(a.read(), b.read())
+                # Faces are square: the integrator's own check, pointing at the option.
+                r = run(["--check", "--resolution", "16x8", plain], cwd=tmp)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertRegex(r.stderr, r"^command line:1:\d+: error: hemicube faces are "
+                                           r"square")
+                shown, caret = r.stderr.splitlines()[1:3]  # the command line, a caret under
+                self.assertEqual(caret.index("^"), shown.index("--resolution"), r.stderr)
+
+    def test_film_noop_refuses_output_parameters_naming_the_integrators(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            for name, value in [("string filename", '"out.vismap"'),
+                                ("integer xresolution", "64"), ("integer yresolution", "64")]:
+                text = whole_face_scene("exact_visibility").replace(
+                    'Film "film_noop"', 'Film "film_noop" "%s" %s' % (name, value))
+                scene = self.write_scene(tmp, text)
+                self.assertRefused(
+                    [scene], tmp, 1, re.escape(scene) + r":1:18: error: ",
+                    "film 'film_noop' writes nothing, so its '%s' would be ignored; surface "
+                    "integrator 'exact_visibility' writes the files: give it \"%s\"" %
+                    (name, name))
+
+    def test_outfile_and_resolution_that_nothing_would_use_are_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            # film_noop with an integrator that writes no file of its own.
+            scene = self.write_scene(tmp, whole_face_scene("exact_visibility").replace(
+                '"exact_visibility"', '"visibility"'))
+            for flag, value in [("--outfile", "x.vismap"), ("--resolution", "16x16")]:
+                self.assertRefused([flag, value, scene], tmp, 2, r"^pbrt: error: ",
+                                   flag + " would be ignored: film 'film_noop' writes no file, "
+                                   "and surface integrator 'visibility' writes none itself")
+
+    def test_image_extension_chooses_the_format_or_is_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            scene = self.write_scene(tmp, SMALL_SCENE)
+            for name, magic in [("k.png", b"\x89PNG"), ("k.PNG", b"\x89PNG"),
+                                ("k.exr", b"\x76\x2f\x31\x01")]:
+                r = run(["--quiet", "--outfile", name, scene], cwd=tmp)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                with open(os.path.join(tmp, name), "rb") as f:
+                    self.assertEqual(f.read(4), magic, name)
+                os.remove(os.path.join(tmp, name))
+            for name, why in [("k.jpg", "it ends in '.jpg'"), ("k", "it has no extension")]:
+                self.assertRefused(
+                    ["--outfile", name, scene], tmp, 2, r"^command line:1:\d+: error: ",
+                    "cannot write '%s': %s; images are written as OpenEXR (.exr) or PNG (.png)"
+                    % (name, why))
+            # The film's own filename: a scene error at the parameter.
+            scene = self.write_scene(tmp, SMALL_SCENE.replace('"out.exr"', '"out.tga"'))
+            self.assertRefused([scene], tmp, 1, re.escape(scene) + r":3:64: error: ",
+                               "cannot write 'out.tga': it ends in '.tga'")
+
+    def test_unwritable_image_directory_is_found_before_rendering(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            big = SMALL_SCENE.replace("16", "2048")  # seconds of rendering, were it rendered
+            scene = self.write_scene(tmp, big.replace('"out.exr"', '"no/such/dir/out.exr"'))
+            stats = os.path.join(tmp, "stats.json")
+            r = run(["--stats", stats, scene], cwd=tmp)
+            self.assertEqual(r.returncode, 1, r.stderr)
+            self.assertIn(":3:68: error: cannot write 'no/such/dir/out.exr': the directory "
+                          "'no/such/dir' does not exist", r.stderr)
+            with open(stats) as f:
+                self.assertEqual(json.load(f)["rays_traced"], 0)  # nothing was rendered
+            os.remove(stats)
+            self.assertRefused([scene], tmp, 1, re.escape(scene) + r":3:68: error: ",
+                               "the directory 'no/such/dir' does not exist")
+            # A file where the directory should be, and --outfile into a missing directory.
+            self.write_scene(tmp, "", "afile")
+            self.assertRefused(["--outfile", "afile/out.png", scene], tmp, 2,
+                               r"^command line:1:\d+: error: ", "'afile' is not a directory")
+            self.assertRefused(["--outfile", "gone/out.png", scene], tmp, 2,
+                               r"^command line:1:\d+: error: ",
+                               "the directory 'gone' does not exist")
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)

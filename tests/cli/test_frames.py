@@ -201,6 +201,19 @@ class FrameRanges(unittest.TestCase):
             self.assertIn("none of the 3 frames 0:3 can be rendered", r.stderr)
             self.assertEqual(glob.glob(os.path.join(tmp, "*.vismap")), [])
 
+    def test_film_noop_with_an_integrator_that_writes_nothing_warns(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "s.pbrt"), "w") as f:
+                f.write((FOUR_FRAMES % "").replace(
+                    'Film "hemicube_vismap" "string filename" "f.vismap"\n'
+                    '    "integer xresolution" 8 "integer yresolution" 8',
+                    'Film "film_noop"'))
+            r = run([PBRT, "--quiet", "s.pbrt"], tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertRegex(r.stderr, r"s\.pbrt:1:1: warning: film 'film_noop' writes nothing, "
+                                       r"and surface integrator 'visibility' writes no file")
+            self.assertEqual(os.listdir(tmp), ["s.pbrt"])
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)

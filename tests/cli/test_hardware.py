@@ -70,7 +70,7 @@ class CrossCheck(unittest.TestCase):
                      "2e-3", os.path.join(tmp, "gl"), os.path.join(tmp, "rt")])
             self.assertEqual(r.returncode, 0, "a vertex differs by more than 2e-3:\n" +
                              r.stdout[-3000:])
-            summary = r.stdout.strip().splitlines()[-1]
+            summary = [l for l in r.stdout.splitlines() if re.match(r"\d+ frame\(s\): ", l)][-1]
             m = re.search(r"(\d+) frame\(s\): (\d+) of (\d+) texels differ \(([\d.]+)%\), "
                           r"(\d+) of them off any silhouette", summary)
             self.assertIsNotNone(m, summary)

@@ -153,6 +153,8 @@ SCENES = {
     "sequence_ups_count.pbrt": (7, "has 2 vectors for 1 positions"),
     "sequence_views_count.pbrt": (7, "has 1 vectors for 2 positions"),
     "spectrum_mixed_numbers_and_strings.pbrt": (7, "mixes numbers and strings"),
+    "shape_misspelled.pbrt": (7, "unknown shape 'trianglemsh'; did you mean 'trianglemesh'?"),
+    "shape_misspelled_in_object.pbrt": (8, "unknown shape 'sphree'; did you mean 'sphere'?"),
     "sphere_negative_phimax.pbrt": (7, "must be greater than 0"),
     "stratified_zero_xsamples.pbrt": (3, "got 0"),
     "stray_left_bracket.pbrt": (6, "expected a directive, found '['"),
@@ -185,6 +187,7 @@ SCENES = {
     "unknown_film_plugin.pbrt": (2, "did you mean 'hemicube_vismap'"),
     "unknown_parameter_type.pbrt": (7, "unknown parameter type 'colour'"),
     "unknown_renderer_plugin.pbrt": (6, "unknown renderer 'parallel_renderer'"),
+    "unknown_shape_type.pbrt": (7, "unknown shape 'teapot'; known: 'trianglemesh'"),
     # The ']' is missing: the array runs on into the next declaration.
     "unterminated_bracket.pbrt": (8, "takes numbers, not string \"integer indices\""),
     "vismap_film_zero_yresolution.pbrt": (2, "must be between 1 and 16384, got 0"),
@@ -202,8 +205,7 @@ ACCEPTED_SCENES = {
     "unbalanced_transform_begin.pbrt": "TransformBegin without a matching TransformEnd",
     "unknown_integrator_plugin.pbrt": "'igi' is not in this build",
     "unknown_parameter_name.pbrt": "'integer resolutoin' is not used",
-    "unknown_shape_type.pbrt": "'teapot' is not a known shape type",
-    "unsupported_shape.pbrt": "'cylinder' is not supported",
+    "unsupported_shape.pbrt": "'cylinder' is not supported by this build",
     "worldbegin_twice.pbrt": "WorldBegin again",
     "worldend_without_worldbegin.pbrt": "WorldEnd without WorldBegin",
 }

@@ -6,6 +6,7 @@ visibility run over a shaded scene opens none of its texture or light files.
 Run by ctest with PBRT, PBRT_SOURCE_DIR and PBRT_SHARED_SCENES_DIR set."""
 import json
 import os
+import re
 import subprocess
 import tempfile
 import unittest
@@ -152,10 +153,13 @@ class ImageTool(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         return out
 
-    def diff(self, a, b):
-        r = subprocess.run([PBRT_IMAGE, "diff", "--json", a, b], capture_output=True, text=True)
-        self.assertEqual(r.returncode, 0, r.stderr)
-        return json.loads(r.stdout)
+    def diff(self, a, b, *options):
+        r = subprocess.run([PBRT_IMAGE, "diff", "--json"] + list(options) + [a, b],
+                           capture_output=True, text=True)
+        self.assertIn(r.returncode, (0, 1), r.stderr)
+        result = json.loads(r.stdout)
+        self.assertEqual(r.returncode == 0, result["within_tolerance"])
+        return result
 
     def test_error_falls_with_samples_and_diff_reports_it(self):
         with tempfile.TemporaryDirectory() as d:
@@ -178,6 +182,89 @@ class ImageTool(unittest.TestCase):
             width, height, rows = read_png(png)
             self.assertEqual((width, height), (32, 24))
             self.assertLess(max(rows[0]), 200)  # the sky, 1 at -1 stop: sRGB(0.5) = 188
+
+    def test_diff_exits_1_above_max_rmse_and_reads_the_pngs_pbrt_writes(self):
+        with tempfile.TemporaryDirectory() as d:
+            common = ["--resolution", "32x24", "--sampler", "lowdiscrepancy"]
+            ref = self.render_exr(d, "ref", common + ["--spp", "64", "--seed", "3"])
+            noisy = self.render_exr(d, "n1", common + ["--spp", "1"])
+            # No tolerance given: the images must be identical.
+            r = subprocess.run([PBRT_IMAGE, "diff", ref, noisy], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+            self.assertRegex(r.stdout, r"\nabove tolerance: rmse \S+ > --max-rmse 0\n$")
+            rmse = self.diff(ref, noisy)["rmse"]
+            self.assertGreater(rmse, 0.01)
+            within = self.diff(ref, noisy, "--max-rmse", repr(rmse * 1.01))
+            self.assertTrue(within["within_tolerance"])
+            self.assertEqual(within["max_rmse"], float("%.9g" % (rmse * 1.01)))
+            self.assertFalse(self.diff(ref, noisy, "--max-rmse", repr(rmse * 0.99))
+                             ["within_tolerance"])
+            r = subprocess.run([PBRT_IMAGE, "diff", "--max-rmse", "0", ref, ref],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            self.assertIn("within tolerance: rmse 0 <= --max-rmse 0", r.stdout)
+            # The PNGs pbrt writes (8-bit sRGB): decoded to linear, they match the EXR of the
+            # same render clamped to [0, 1] to 8-bit rounding (half a step at 1: 0.0045), and
+            # topng's PNG of that EXR exactly.
+            png = os.path.join(d, "ref.png")
+            r = subprocess.run([PBRT, "--quiet", "--outfile", png] + common +
+                               ["--spp", "64", "--seed", "3", os.path.join(d, "s.pbrt")],
+                               capture_output=True, text=True, timeout=120)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(read_png(png)[:2], (32, 24))
+            against_exr = self.diff(ref, png, "--clamp", "1", "--max-rmse", "0.003")
+            self.assertTrue(against_exr["within_tolerance"], against_exr)
+            self.assertLess(against_exr["max_abs"], 0.0045)
+            self.assertGreater(against_exr["rmse"], 0)  # 8-bit rounding
+            converted = os.path.join(d, "topng.png")
+            r = subprocess.run([PBRT_IMAGE, "topng", ref, converted], capture_output=True,
+                               text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(self.diff(png, converted)["rmse"], 0)
+            r = subprocess.run([PBRT_IMAGE, "info", png], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("32 x 24 pixels", r.stdout)
+            # A PNG that is not one is named, exit 1.
+            broken = os.path.join(d, "broken.png")
+            with open(broken, "wb") as f:
+                f.write(b"\x89PNG\r\n\x1a\n" + b"\0" * 20)
+            r = subprocess.run([PBRT_IMAGE, "diff", png, broken], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("cannot read '%s'" % broken, r.stderr)
+
+    def test_bad_numbers_are_usage_errors_naming_the_option(self):
+        # pbrt-image and pbrt-prt: the whole argument is the number, in range, or exit 2 with
+        # the option and the text; the files (never opened) come after.
+        cases = []
+        for text in ("abc", "1x", "", "-1", "nan", "1e999"):
+            cases.append(([PBRT_IMAGE, "diff", "--max-rmse", text, "a.exr", "b.exr"],
+                          "--max-rmse", text))
+        for text in ("0", "-1", "1x", ""):
+            cases.append(([PBRT_IMAGE, "diff", "--clamp", text, "a.exr", "b.exr"], "--clamp",
+                          text))
+        for text in ("", "2stops", "1e5", "inf"):
+            cases.append(([PBRT_IMAGE, "topng", "a.exr", "b.png", "--exposure", text],
+                          "--exposure", text))
+        for text in ("3x", "0", "13", "", "99999999999999999999"):
+            cases.append(([PBRT_PRT, "transfer", "--sh", text, "-o", "o.prt", "a.vismap"],
+                          "--sh", text))
+        for text in ("0", "1.5", "99999999999999999999"):
+            cases.append(([PBRT_PRT, "transfer", "--haar", "--keep", text, "-o", "o.prt",
+                           "a.vismap"], "--keep", text))
+        for option, values, text in (("--scale", ["-1"], "-1"), ("--scale", [""], ""),
+                                     ("--rotate", ["90", "0", "0", "z"], "z"),
+                                     ("--rotate", ["9o", "0", "0", "1"], "9o"),
+                                     ("--wavelets", ["1.5"], "1.5"),
+                                     ("--albedo", ["1", "-1", "1"], "-1"),
+                                     ("--albedo", ["1", "1", "0.5x"], "0.5x")):
+            cases.append(([PBRT_PRT, "relight", "a.prt", "constant", option] + values, option,
+                          text))
+        for args, option, text in cases:
+            with self.subTest(args=args[1:]):
+                r = subprocess.run(args, capture_output=True, text=True)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertRegex(r.stderr, r"%s( \w+)? needs " % re.escape(option))
+                self.assertIn("not '%s'" % text, r.stderr)
 
     def test_cropwindow_and_mismatched_images(self):
         with tempfile.TemporaryDirectory() as d:

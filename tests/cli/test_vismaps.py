@@ -27,6 +27,39 @@ def run(cmd, cwd=None):
     return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=600)
 
 
+def read_ply(path):
+    """The header lines, the vertices (a dict per vertex, by property name) and the faces of a
+    binary little-endian PLY with float/uchar vertex properties and uchar/int face lists."""
+    with open(path, "rb") as f:
+        data = f.read()
+    header, body = data.split(b"end_header\n", 1)
+    lines = header.decode().splitlines()
+    counts = {l.split()[1]: int(l.split()[2]) for l in lines if l.startswith("element ")}
+    properties = [l.split()[1:] for l in lines
+                  if l.startswith("property ") and not l.startswith("property list")]
+    fmt = "<" + "".join({"float": "f", "uchar": "B"}[t] for t, _ in properties)
+    size = struct.calcsize(fmt)
+    vertices = [dict(zip([n for _, n in properties], struct.unpack_from(fmt, body, v * size)))
+                for v in range(counts["vertex"])]
+    at = counts["vertex"] * size
+    faces = []
+    for t in range(counts["face"]):
+        n, a, b, c = struct.unpack_from("<B3i", body, at + 13 * t)
+        assert n == 3
+        faces.append((a, b, c))
+    return lines, vertices, faces
+
+
+def face_agreement(vertices, face):
+    """The sum over a face's vertices of (its geometric normal, by winding) . (vertex normal)."""
+    p = [[vertices[v][k] for k in "xyz"] for v in face]
+    e1 = [p[1][k] - p[0][k] for k in range(3)]
+    e2 = [p[2][k] - p[0][k] for k in range(3)]
+    g = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+         e1[0] * e2[1] - e1[1] * e2[0]]
+    return sum(g[k] * vertices[v]["n" + "xyz"[k]] for v in face for k in range(3))
+
+
 class DefaultScene(unittest.TestCase):
     """scenes/default.pbrt: a local 32x32 hemicube at each of the terrain's 2304 vertices."""
 
@@ -121,14 +154,74 @@ class DefaultScene(unittest.TestCase):
         self.assertIn("above tolerance", r.stdout)
         r = run([VISMAP, "diff", "--max-texels", "100000", "--max-fraction-diff", "1", a, b])
         self.assertEqual(r.returncode, 0, r.stdout)
-        # Directories: every file of one against the same name in the other.
+        # Directories: every vismap of either against the same name in the other; the full
+        # run's 2299 other maps are missing from the part, which fails the comparison.
         part = os.path.join(self.tmp, "dirdiff")
         os.mkdir(part)
         for i in range(5):
             shutil.copy(os.path.join(self.full, "default.%d.vismap" % i), part)
         r = run([VISMAP, "diff", part, self.full])
-        self.assertEqual(r.returncode, 0, r.stdout)
-        self.assertIn("5 frame(s)", r.stdout)
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("5 frame(s): 0 of 25600 texels differ", r.stdout)
+        self.assertIn("2299 vismap file(s) missing from %s:\n  default.10.vismap\n" % part,
+                      r.stdout)
+        self.assertIn("  ... and 2279 more\n", r.stdout)
+        self.assertIn("result: different: 2299 missing from %s\n" % part, r.stdout)
+
+    def test_diff_of_directories_compares_only_vismaps_and_counts_missing_ones(self):
+        # As run.sh's out/ holds them: vismaps beside a .ply, a .png and stats.json, and a
+        # vismap not named .vismap (the seed's foo.<i>.dat).
+        a, b = os.path.join(self.tmp, "out-a"), os.path.join(self.tmp, "out-b")
+        for d, frames in ((a, range(0, 4)), (b, range(1, 5))):
+            os.mkdir(d)
+            for i in frames:
+                shutil.copy(os.path.join(self.full, "default.%d.vismap" % i), d)
+            shutil.copy(os.path.join(self.full, "default.1810.vismap"), os.path.join(d, "foo.dat"))
+            shutil.copy(os.path.join(self.full, "stats.json"), d)
+            for name, data in (("default.ply", b"ply\nformat ascii 1.0\n"),
+                               ("default.png", b"\x89PNG\r\n\x1a\n")):
+                with open(os.path.join(d, name), "wb") as f:
+                    f.write(data)
+        # default.0 is only in a, default.4 only in b: each is counted and named, whichever
+        # side lacks it, and the summary is printed before the result.
+        for first, second, only_first, only_second in ((a, b, 0, 4), (b, a, 4, 0)):
+            r = run([VISMAP, "diff", first, second])
+            self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+            self.assertEqual(r.stderr, "")
+            self.assertIn("4 frame(s): 0 of 20480 texels differ (0.0000%)", r.stdout)
+            self.assertIn("1 vismap file(s) missing from %s:\n  default.%d.vismap\n" %
+                          (second, only_first), r.stdout)
+            self.assertIn("1 vismap file(s) missing from %s:\n  default.%d.vismap\n" %
+                          (first, only_second), r.stdout)
+            self.assertRegex(r.stdout, r"result: different: 1 missing from \S+, 1 missing from "
+                                       r"\S+\n$")
+        # The same maps on both sides, the other files ignored: the comparison holds.
+        same = os.path.join(self.tmp, "out-same")
+        shutil.copytree(a, same)
+        r = run([VISMAP, "diff", a, same])
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertTrue(r.stdout.endswith("result: the same within tolerance (5 frame(s))\n"),
+                        r.stdout)
+        # A damaged map is named and counted; the other pairs are still compared.
+        with open(os.path.join(same, "default.2.vismap"), "r+b") as f:
+            f.truncate(100)
+        r = run([VISMAP, "diff", a, same])
+        self.assertEqual(r.returncode, 1, r.stdout)
+        self.assertIn("default.2.vismap: byte 100: truncated", r.stderr)
+        self.assertIn("4 frame(s): 0 of 20480 texels differ", r.stdout)
+        self.assertIn("result: different: 1 pair(s) unreadable or of different kinds", r.stdout)
+        # Nothing to compare is not a comparison that held; a directory against a file names
+        # the directory as unreadable.
+        empty = [os.path.join(self.tmp, "empty-%d" % k) for k in (1, 2)]
+        for d in empty:
+            os.mkdir(d)
+            shutil.copy(os.path.join(self.full, "stats.json"), d)
+        r = run([VISMAP, "diff"] + empty)
+        self.assertEqual(r.returncode, 1, r.stdout)
+        self.assertIn("result: different: no vismap file in", r.stdout)
+        r = run([VISMAP, "diff", a, os.path.join(a, "default.1.vismap")])
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("%s: cannot read: it is a directory" % a, r.stderr)
 
     def test_decode_info_ply_and_picture(self):
         a = os.path.join(self.full, "default.1810.vismap")
@@ -152,10 +245,14 @@ class DefaultScene(unittest.TestCase):
         r = run([VISMAP, "ply", scene, "0", base, ply])
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(ply, "rb") as f:
-            header = f.read(600).split(b"end_header")[0].decode()
+            header = f.read(2000).split(b"end_header")[0].decode()
         self.assertIn("element vertex 2304", header)
         self.assertIn("property float cosine_weighted_visible_fraction", header)
         self.assertIn("element face 4418", header)
+        # The terrain's scene asks for its file's normals: they and its winding are kept.
+        self.assertIn("property float nx", header)
+        self.assertIn("comment winding: the scene file's, which agrees with the normals; 0 of "
+                      "4418 faces point against them", header)
         picture = os.path.join(self.tmp, "terrain.png")
         r = run([VISMAP, "render", "--size", "160x120", scene, "0", base, picture])
         self.assertEqual(r.returncode, 0, r.stderr)
@@ -182,6 +279,48 @@ class DefaultScene(unittest.TestCase):
         self.assertEqual(r.returncode, 1)
         self.assertEqual(run([VISMAP]).returncode, 2)
         self.assertEqual(run([VISMAP, "frobnicate"]).returncode, 2)
+
+
+class NumericOptions(unittest.TestCase):
+    """Every number on pbrt-vismap's command line is the whole argument and in range, or a
+    usage error (exit 2) that names the option and the text; never "error: stoll" (exit 1)."""
+
+    def test_bad_numbers_are_usage_errors_naming_the_option(self):
+        f = "a.vismap"  # never opened: the options are checked first
+        cases = []
+        for text in ("abc", "12abc", "", "99999999999999999999", "-1", "1.5", " 3"):
+            cases.append((["diff", "--max-texels", text, f, f], "--max-texels", text))
+        for text in ("abc", "0.5x", "", "-0.1", "nan", "inf", "1e999", "2"):
+            cases.append((["diff", "--max-fraction-diff", text, f, f], "--max-fraction-diff",
+                          text))
+        for text in ("2x", "0", "65", ""):
+            cases.append((["decode", "--scale", text, f, "out"], "--scale", text))
+        for text, part in (("640x480abc", "480abc"), ("x480", ""), ("0x10", "0"),
+                           ("640x99999999999", "99999999999")):
+            cases.append((["render", "--size", text, "s.pbrt", "0", "b.vismap", "o.png"],
+                          "--size", part))
+        for up in (["0", "1", "z"], ["0", "1e999", "0"], ["0", "", "1"]):
+            cases.append((["render", "--up"] + up + ["s.pbrt", "0", "b.vismap", "o.png"],
+                          "--up", [u for u in up if u not in ("0", "1")][0]))
+        for command in ("ply", "render"):
+            for text in ("-1", "1x", "", "99999999999"):
+                cases.append(([command, "s.pbrt", text, "b.vismap", "out"], "SHAPE", text))
+        for args, option, text in cases:
+            with self.subTest(args=args):
+                r = run([VISMAP] + args)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertRegex(r.stderr, r"%s( \w+)? needs " % re.escape(option))
+                self.assertIn("not '%s'" % text, r.stderr)
+                self.assertNotIn("stoll", r.stderr)
+                self.assertNotIn("stod", r.stderr)
+        r = run([VISMAP, "diff", "--max-texels", "abc", f, f])
+        self.assertTrue(r.stderr.startswith(
+            "pbrt-vismap: error: diff: --max-texels needs an integer >= 0, not 'abc'\n"),
+            r.stderr)
+        # Good values still parse: 0 texels and a fraction of 1 are in range.
+        r = run([VISMAP, "diff", "--max-texels", "0", "--max-fraction-diff", "1", f, f])
+        self.assertEqual(r.returncode, 1, r.stderr)  # a.vismap does not exist
+        self.assertIn("a.vismap: cannot open", r.stderr)
 
 
 class SeedScenes(unittest.TestCase):
@@ -221,6 +360,60 @@ class RealMeshes(unittest.TestCase):
             # most of the bunny sees most of the sky.
             self.assertGreater(sum(values) / len(values), 0.7)
 
+    def test_ply_of_the_bunny_has_the_frames_normals_and_a_winding_that_agrees(self):
+        # The pbrt-v2 bunny is wound inwards; its frames' normals were turned outwards
+        # (orientation "auto"). The PLY must say so: those normals, and the faces rewound.
+        with tempfile.TemporaryDirectory() as tmp:
+            scene = os.path.join(SCENES, "bunny-vertices.pbrt")
+            r = run([PBRT, "--quiet", "--frames", "0:40", scene], cwd=tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            ply = os.path.join(tmp, "bunny.ply")
+            r = run([VISMAP, "ply", scene, "0", os.path.join(tmp, "bunny.vismap"), ply])
+            self.assertEqual(r.returncode, 0, r.stderr)
+            lines, vertices, faces = read_ply(ply)
+            self.assertEqual((len(vertices), len(faces)), (35947, 69451))
+            for name in ("nx", "ny", "nz"):
+                self.assertIn("property float %s" % name, lines)
+            self.assertIn('comment normals: nx ny nz is the normal each vertex\'s frame was '
+                          'rendered about (orientation "auto"; 0 0 0 where a vertex has no '
+                          'normal and no frame)', lines)
+            winding = [l for l in lines if l.startswith("comment winding: ")]
+            self.assertEqual(len(winding), 1)
+            m = re.fullmatch(r"comment winding: reversed from the scene file's, to agree with "
+                             r"the normals; (\d+) of 69451 faces point against them", winding[0])
+            self.assertIsNotNone(m, winding[0])
+            # Unit normals, but (0, 0, 0) at the vertices no triangle uses (no normal, no frame).
+            used = set(v for f in faces for v in f)
+            self.assertEqual(len(used), 34834)
+            for i, v in enumerate(vertices):
+                length = math.sqrt(v["nx"] ** 2 + v["ny"] ** 2 + v["nz"] ** 2)
+                self.assertAlmostEqual(length, 1.0 if i in used else 0.0, delta=1e-6)
+            # Each rendered vertex's normal is its vismap's view (hemicube camera), to float.
+            files = sorted(f for f in os.listdir(tmp) if f.endswith(".vismap"))
+            self.assertGreater(len(files), 30)
+            r = run([VISMAP, "stats", "--json"] + [os.path.join(tmp, f) for f in files])
+            for line in r.stdout.splitlines():
+                s = json.loads(line)
+                v = vertices[s["frame_index"]]
+                for k in range(3):
+                    self.assertAlmostEqual(v["n" + "xyz"[k]], s["view"][k], delta=1e-7)
+            # The winding agrees with the normals: face by face the sum of (geometric normal .
+            # vertex normal) is positive, but for the few faces the header counts, folds whose
+            # three edges each run the other way in a neighbour (consistently wound, so turning
+            # them would break the surface).
+            edges = {}
+            for face in faces:
+                for e in zip(face, face[1:] + face[:1]):
+                    edges[e] = edges.get(e, 0) + 1
+            against = [f for f in faces if face_agreement(vertices, f) < 0]
+            self.assertEqual(len(against), int(m.group(1)))
+            self.assertLessEqual(len(against), 5)
+            for f in against:
+                for e in zip(f, f[1:] + f[:1]):
+                    self.assertEqual(edges[e], 1)
+                    self.assertEqual(edges.get((e[1], e[0])), 1)
+            self.assertGreater(sum(face_agreement(vertices, f) > 0 for f in faces), 69400)
+
     def test_killeroo_sequence(self):
         with tempfile.TemporaryDirectory() as tmp:
             r = run([PBRT, "--quiet", "--stats", "s.json", "--frames", "0:200",
@@ -228,6 +421,119 @@ class RealMeshes(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
             with open(os.path.join(tmp, "s.json")) as f:
                 self.assertEqual(json.load(f)["frames"], 200)
+
+
+class PlyNormals(unittest.TestCase):
+    """pbrt-vismap ply on a unit cube wound inwards: the PLY's normals are the frames' (turned
+    outwards by orientation "auto", kept inwards by "file"; the view of a hemicube frame, the up
+    of a hemisphere frame) and its faces are wound to agree with them."""
+
+    CORNERS = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0),
+               (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+    OUTWARD = [(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4),
+               (2, 3, 7), (2, 7, 6), (1, 2, 6), (1, 6, 5), (0, 4, 7), (0, 7, 3)]
+    INWARD = [(a, c, b) for a, b, c in OUTWARD]
+    CAMERAS = {
+        "hemicube": 'Film "hemicube_vismap" "string filename" "cube.vismap" '
+                    '"integer xresolution" 8 "integer yresolution" 8\n'
+                    'Sampler "hemicube_sampler"\nCamera "hemicube_camera"\n',
+        "hemisphere": 'Film "vismap" "string filename" "cube.vismap" '
+                      '"integer xresolution" 16 "integer yresolution" 8\n'
+                      'Sampler "stratified" "integer xsamples" 1 "integer ysamples" 1 '
+                      '"bool jitter" "false"\nCamera "hemisphere_camera"\n',
+    }
+
+    def scene(self, d, camera, orientation):
+        path = os.path.join(d, "cube-%s-%s.pbrt" % (camera, orientation))
+        with open(path, "w") as f:
+            f.write(self.CAMERAS[camera] + 'SurfaceIntegrator "visibility"\n'
+                    'Renderer "sequence_renderer" "integer meshshape" 0 '
+                    '"string orientation" "%s"\nWorldBegin\n'
+                    'Shape "trianglemesh" "integer indices" [%s] "point3 P" [%s]\nWorldEnd\n' %
+                    (orientation, " ".join("%d %d %d" % t for t in self.INWARD),
+                     " ".join("%d %d %d" % p for p in self.CORNERS)))
+        return path
+
+    def export(self, camera, orientation):
+        with tempfile.TemporaryDirectory() as d:
+            scene = self.scene(d, camera, orientation)
+            r = run([PBRT, "--quiet", scene], cwd=d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            ply = os.path.join(d, "cube.ply")
+            r = run([VISMAP, "ply", scene, "0", os.path.join(d, "cube.vismap"), ply])
+            self.assertEqual(r.returncode, 0, r.stderr)
+            stats = [json.loads(l) for l in run(
+                [VISMAP, "stats", "--json"] +
+                [os.path.join(d, "cube.%d.vismap" % v) for v in range(8)]).stdout.splitlines()]
+            r = run([VISMAP, "info", os.path.join(d, "cube.0.vismap")])
+            up = [float(x) for x in re.search(r"\n  up \[([^\]]*)\]", r.stdout).group(1).split(",")]
+            return read_ply(ply), stats, up
+
+    def check(self, camera, orientation, outwards):
+        (lines, vertices, faces), stats, up0 = self.export(camera, orientation)
+        # The area-weighted normal at each corner, of the faces as the file winds them (inwards),
+        # turned outwards or not.
+        sums = [[0.0] * 3 for _ in self.CORNERS]
+        for a, b, c in self.INWARD:
+            e1 = [self.CORNERS[b][k] - self.CORNERS[a][k] for k in range(3)]
+            e2 = [self.CORNERS[c][k] - self.CORNERS[a][k] for k in range(3)]
+            g = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                 e1[0] * e2[1] - e1[1] * e2[0]]
+            for v in (a, b, c):
+                sums[v] = [sums[v][k] + g[k] for k in range(3)]
+        sign = -1 if outwards else 1
+        for v, total in enumerate(sums):
+            length = math.sqrt(sum(x * x for x in total))
+            expected = [sign * x / length for x in total]
+            # Outwards: away from the cube's centre.
+            self.assertEqual(sum(x * (c - 0.5) for x, c in zip(expected, self.CORNERS[v])) > 0,
+                             outwards)
+            for k in range(3):
+                self.assertAlmostEqual(vertices[v]["n" + "xyz"[k]], expected[k], delta=1e-7)
+        # The frame's axis about which the map was rendered: view for a hemicube, up for a
+        # hemisphere (vertex 0's up, read from pbrt-vismap info).
+        axis0 = stats[0]["view"] if camera == "hemicube" else up0
+        for k in range(3):
+            self.assertAlmostEqual(vertices[0]["n" + "xyz"[k]], axis0[k], delta=1e-7)
+        # A convex mesh seen from outside sees the whole sky; from inside, none of it.
+        for s in stats:
+            self.assertAlmostEqual(s["cosine_weighted_visible_fraction"], 1.0 if outwards else 0.0,
+                                   delta=1e-9)
+        self.assertEqual(faces, self.OUTWARD if outwards else self.INWARD)
+        for f in faces:
+            self.assertGreater(face_agreement(vertices, f), 0, f)
+        self.assertIn("comment winding: " + (
+            "reversed from the scene file's, to agree with the normals" if outwards else
+            "the scene file's, which agrees with the normals") +
+            "; 0 of 12 faces point against them", lines)
+        self.assertIn('comment normals: nx ny nz is the normal each vertex\'s frame was rendered '
+                      'about (orientation "%s"; 0 0 0 where a vertex has no normal and no '
+                      'frame)' % orientation, lines)
+
+    def test_auto_turns_the_normals_outwards_and_rewinds_the_faces(self):
+        self.check("hemicube", "auto", outwards=True)
+
+    def test_file_keeps_the_inward_normals_and_the_winding(self):
+        self.check("hemicube", "file", outwards=False)
+
+    def test_a_hemisphere_frame_has_the_normal_as_up(self):
+        self.check("hemisphere", "auto", outwards=True)
+
+    def test_maps_of_other_normals_are_refused(self):
+        # Maps rendered with the normals inwards ("file") exported through a scene whose
+        # frames turn them outwards ("auto"): the PLY would show them on the wrong side.
+        with tempfile.TemporaryDirectory() as d:
+            r = run([PBRT, "--quiet", self.scene(d, "hemicube", "file")], cwd=d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            for command, out in (("ply", "cube.ply"), ("render", "cube.png")):
+                r = run([VISMAP, command, self.scene(d, "hemicube", "auto"), "0",
+                         os.path.join(d, "cube.vismap"), os.path.join(d, out)])
+                self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+                self.assertIn("cube.0.vismap' was rendered with view [0.57735026918962584, "
+                              "0.57735026918962584, 0.57735026918962584]", r.stderr)
+                self.assertIn('(orientation "auto"): the files are not this scene\'s sequence',
+                              r.stderr)
+                self.assertFalse(os.path.exists(os.path.join(d, out)))
 
 
 class ExactVisibility(unittest.TestCase):
@@ -579,8 +885,9 @@ class CoverageMaps(unittest.TestCase):
         header, body = data.split(b"end_header\n", 1)
         self.assertIn(b"element vertex 4", header)
         for v, c in enumerate(cs):
-            x, y, z, red, green, blue, visible, cosine = struct.unpack_from("<3f3B2f", body,
-                                                                          v * 23)
+            x, y, z, nx, ny, nz, red, green, blue, visible, cosine = struct.unpack_from(
+                "<3f3f3B2f", body, v * 35)
+            self.assertEqual((nx, ny, nz), (0.0, 0.0, 1.0))  # the quad's normal, +z
             self.assertAlmostEqual(visible, c, delta=1e-6)
             self.assertAlmostEqual(cosine, c, delta=1e-6)
         picture = os.path.join(self.tmp, "quad.png")

@@ -281,7 +281,7 @@ TEST(ShapeUnsupported, OneWarningPerTypeAndNoGeometry) {
     std::vector<std::string> messages;
     Diagnostics diag([](const std::string&) {});
     ShapeOrigin origin;
-    for (const char* type : {"cylinder", "cylinder", "cone", "curve", "shpere", "cylinder"}) {
+    for (const char* type : {"cylinder", "cylinder", "cone", "curve", "nurbs", "cylinder"}) {
         ShapeDesc d = shape(type, {numbers("float", "radius", {2})});
         appendShape(d, Mat4(1.0), origin, g, diag, nullptr);
         EXPECT_TRUE(d.params.unused().empty()) << type;
@@ -291,9 +291,12 @@ TEST(ShapeUnsupported, OneWarningPerTypeAndNoGeometry) {
     std::vector<std::string> w = diag.warnings();
     ASSERT_EQ(w.size(), 4u);
     EXPECT_EQ(w[0],
-              "shape 'cylinder' is not supported; it is kept as a description and not rendered");
-    EXPECT_EQ(w[1], "shape 'cone' is not supported; it is kept as a description and not rendered");
-    EXPECT_NE(w[3].find("'shpere'"), std::string::npos);
+              "shape 'cylinder' is not supported by this build; it is kept as a description and "
+              "not rendered");
+    EXPECT_EQ(w[1],
+              "shape 'cone' is not supported by this build; it is kept as a description and not "
+              "rendered");
+    EXPECT_NE(w[3].find("'nurbs'"), std::string::npos);
     EXPECT_EQ(diag.formattedWarnings()[0].rfind("shapes_test.pbrt:1:7: warning: ", 0), 0u)
         << diag.formattedWarnings()[0];
 }
@@ -411,6 +414,50 @@ TEST(ShapePlyMesh, Errors) {
     Built points = build(plyShape("points_only.ply"));
     EXPECT_TRUE(points.geometry.meshes.empty());
     EXPECT_TRUE(contains(points.warnings, "no triangles"));
+}
+
+// A misspelt shape would silently remove an occluder: it is an error at the shape, with the
+// closest names, whether it is a world shape or in an object (instanced or not).
+TEST(ShapeUnknown, IsAnErrorAtTheShapeWithASuggestion) {
+    Geometry g;
+    Diagnostics diag([](const std::string&) {});
+    try {
+        appendShape(shape("trianglemsh", {numbers("point3", "P", {0, 0, 0, 1, 0, 0, 0, 1, 0})}),
+                    Mat4(1.0), ShapeOrigin(), g, diag, nullptr);
+        ADD_FAILURE() << "no error";
+    } catch (const SceneError& e) {
+        EXPECT_EQ(e.message(), "unknown shape 'trianglemsh'; did you mean 'trianglemesh'?");
+        EXPECT_EQ(std::string(e.what()).rfind("shapes_test.pbrt:1:7: error: ", 0), 0u) << e.what();
+    }
+    try {
+        appendShape(shape("teapot", {}), Mat4(1.0), ShapeOrigin(), g, diag, nullptr);
+        ADD_FAILURE() << "no error";
+    } catch (const SceneError& e) {
+        // Nothing close: the known names instead.
+        EXPECT_EQ(e.message().rfind("unknown shape 'teapot'; known: 'trianglemesh', ", 0), 0u)
+            << e.message();
+        EXPECT_NE(e.message().find("'heightfield'"), std::string::npos) << e.message();
+    }
+    EXPECT_EQ(diag.warningCount(), 0u);
+    EXPECT_TRUE(g.meshes.empty());
+
+    for (bool instanced : {true, false}) {
+        SceneDescription scene;
+        scene.shapes.push_back(square());
+        scene.objects["thing"].push_back(shape("sphre", {}));
+        if (instanced) {
+            InstanceDesc a;
+            a.objectName = "thing";
+            scene.instances.push_back(a);
+        }
+        try {
+            buildGeometry(scene, diag);
+            ADD_FAILURE() << "no error, instanced " << instanced;
+        } catch (const SceneError& e) {
+            EXPECT_EQ(e.message(), "unknown shape 'sphre'; did you mean 'sphere'?");
+            EXPECT_EQ(e.location().line, 1);
+        }
+    }
 }
 
 // ---- buildGeometry: world shapes and object instances ----

@@ -1773,6 +1773,11 @@ TEST_P(HardCaseOnSurface, CreaseAndCornerPlacedByHand) {
                 const VisibleFractions exact = recordedOrSummedFractions(maps[0]);
                 EXPECT_NEAR(exact.cosineWeighted, c.expected.cosineWeighted, 1e-5);
                 EXPECT_NEAR(exact.visible, c.expected.unweighted, 1e-5);
+                report(backend(), c.name + (still ? " LookAt" : " positions") +
+                                      ": the offset's bias on the exact fractions: cosine " +
+                                      shortNum(exact.cosineWeighted - c.expected.cosineWeighted) +
+                                      ", unweighted " +
+                                      shortNum(exact.visible - c.expected.unweighted));
             }
         }
     }

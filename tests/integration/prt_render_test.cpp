@@ -170,14 +170,8 @@ TEST(PrtRender, HardwareAndSoftwareAgree) {
     one.numbers = {1};
     gl.surfaceIntegrator.params.add(one);
     const RGBImage software = renderDescription(sw, "teapot_sw");
-    RGBImage hardware;
-    try {
-        hardware = renderDescription(gl, "teapot_gl");
-    } catch (const SceneError& e) {
-        if (std::string(e.what()).find("no OpenGL back end") != std::string::npos)
-            GTEST_SKIP() << "no OpenGL context here: " << e.what();
-        throw;
-    }
+    // Headless GL is part of the project's machines: no context here is a failure, not a skip.
+    const RGBImage hardware = renderDescription(gl, "teapot_gl");
     ASSERT_EQ(software.pixels.size(), hardware.pixels.size());
     double largest = 0;
     size_t differing = 0;

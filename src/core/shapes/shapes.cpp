@@ -1,6 +1,7 @@
 // Shape dispatch and the scene's geometry (world shapes, then flattened object instances).
 #include "core/shapes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -9,6 +10,7 @@
 #include <glm/matrix.hpp>
 
 #include "core/shapes/shape_builders.h"
+#include "core/suggest.h"
 
 namespace pbrt {
 
@@ -33,6 +35,22 @@ constexpr BuilderEntry kBuilders[] = {
 // pbrt-v2/v3/v4 shapes this renderer knows but does not build.
 constexpr const char* kUnsupported[] = {"cylinder", "cone",  "paraboloid", "hyperboloid",
                                         "curve",    "nurbs", "heightfield"};
+
+// A type that is neither built nor one of pbrt's is an error: a misspelt occluder must not
+// vanish from a visibility computation.
+void requireKnownShapeType(const ShapeDesc& shape) {
+    std::vector<std::string> names;
+    for (const BuilderEntry& entry : kBuilders) names.push_back(entry.type);
+    for (const char* type : kUnsupported) names.push_back(type);
+    if (std::find(names.begin(), names.end(), shape.type) != names.end()) return;
+    std::string message = "unknown shape '" + shape.type + "'";
+    std::vector<std::string> close = closestNames(shape.type, names);
+    if (!close.empty())
+        message += "; did you mean " + quotedList(close) + "?";
+    else
+        message += "; known: " + quotedList(names, " and ");
+    throwSceneError(shape.location, message);
+}
 
 // Appends a prototype (an object built in its own space) transformed by instanceToWorld.
 void appendInstance(const Geometry& prototype, const Mat4& instanceToWorld, int instanceIndex,
@@ -106,17 +124,13 @@ void appendShape(const ShapeDesc& shape, const Mat4& toWorld, const ShapeOrigin&
             return;
         }
     }
+    requireKnownShapeType(shape);
     // Not built: its parameters are covered by this one warning, not by unused-parameter ones.
     shape.params.markAllUsed();
-    bool known = false;
-    for (const char* type : kUnsupported) known = known || shape.type == type;
-    const std::string message = known ? "shape '" + shape.type +
-                                            "' is not supported; it is kept as a description and "
-                                            "not rendered"
-                                      : "shape '" + shape.type +
-                                            "' is not a known shape type; it is kept as a "
-                                            "description and not rendered";
-    diag.warningOnce("shape:" + shape.type, shape.location, message);
+    diag.warningOnce("shape:" + shape.type, shape.location,
+                     "shape '" + shape.type +
+                         "' is not supported by this build; it is kept as a description and not "
+                         "rendered");
 }
 
 Geometry buildGeometry(const SceneDescription& scene, Diagnostics& diag,
@@ -130,6 +144,10 @@ Geometry buildGeometry(const SceneDescription& scene, Diagnostics& diag,
         origin.location = shape.location;
         appendShape(shape, shape.objectToWorld, origin, geometry, diag, filesRead, options);
     }
+
+    // An object never instanced is not built, but a misspelt type in it is still an error.
+    for (const auto& object : scene.objects)
+        for (const ShapeDesc& shape : object.second) requireKnownShapeType(shape);
 
     // Each object is built once, in its own space (its shapes' objectToWorld), the first time
     // an instance names it, then transformed per instance: instanceToWorld * objectToWorld.

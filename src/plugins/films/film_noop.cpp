@@ -1,5 +1,6 @@
 // Film "film_noop": accepts every block and writes nothing. For integrators that write their own
-// files (the seed's opengl_hemicube_visibility_fast), so nothing is written twice.
+// files (the seed's opengl_hemicube_visibility_fast), so nothing is written twice. An output
+// parameter given to it would be ignored, so each is an error naming the integrator's.
 // Parameters: see info() below (the table is the only source).
 #include "core/plugin.h"
 
@@ -8,19 +9,57 @@ namespace pbrt {
 class NoopFilm final : public Film {
   public:
     static const PluginInfo& info() {
-        static const PluginInfo kInfo{PluginCategory::Film,
-                                      "film_noop",
-                                      "Writes nothing: for integrators that write their own files.",
-                                      {{"string", "filename", "", "accepted and ignored"},
-                                       {"integer", "xresolution", "", "accepted and ignored"},
-                                       {"integer", "yresolution", "", "accepted and ignored"}},
-                                      {"no-output", "cube-faces"},
-                                      {}};
+        static const PluginInfo kInfo{
+            PluginCategory::Film,
+            "film_noop",
+            "Writes nothing: for integrators that write their own files.",
+            // Every row is refused (create): they are listed so that the error can say where
+            // each belongs.
+            {{"string", "filename", "",
+              "refused (this film writes no file): give it to the surface integrator that "
+              "writes the files, as opengl_hemicube_visibility_fast and exact_visibility do"},
+             {"integer", "xresolution", "",
+              "refused, like filename: the integrator's sets the face resolution"},
+             {"integer", "yresolution", "", "refused, like filename"}},
+            {"no-output", "cube-faces"},
+            {},
+            "The whole-face integrators (opengl_hemicube_visibility_fast, "
+            "opengl_hemicube_visibility_fast_global, exact_visibility) need it and write each "
+            "frame's vismap from their own \"string filename\", \"integer xresolution\" and "
+            "\"integer yresolution\". The same parameters given to this film would be ignored, "
+            "so they are an error that names the integrator's; pbrt --outfile and --resolution "
+            "set the integrator's. With an integrator that writes no file itself (visibility), "
+            "the run keeps nothing, and a warning says so."};
         return kInfo;
     }
 
-    static std::unique_ptr<NoopFilm> create(const PluginParams& params, const CreateContext&) {
-        params.raw().markAllUsed();
+    static std::unique_ptr<NoopFilm> create(const PluginParams& params,
+                                            const CreateContext& context) {
+        // An output setting here would be silently ignored: refused, naming where it belongs.
+        const PluginInfo* integrator = context.chosenIn(PluginCategory::Integrator);
+        for (const ParamSpec& spec : params.info().params) {
+            if (!params.has(spec.name)) continue;
+            const std::string declaration = spec.type + " " + spec.name;
+            std::string message =
+                "film 'film_noop' writes nothing, so its '" + declaration + "' would be ignored; ";
+            if (integrator && integrator->findParam(spec.name))
+                message += "surface integrator '" + integrator->name +
+                           "' writes the files: give it \"" + declaration + "\"";
+            else
+                message +=
+                    "name a film that writes files (Film \"hemicube_vismap\", \"vismap\" "
+                    "or \"image\")";
+            params.fail(spec.name, message);
+        }
+        // With an integrator that writes nothing itself either, the run computes every frame
+        // and keeps nothing: allowed (the benchmarks time the pipeline so), never silent.
+        if (integrator && !integrator->findParam("filename"))
+            context.diagnostics.warning(
+                params.directiveLocation(),
+                "film 'film_noop' writes nothing, and surface integrator '" + integrator->name +
+                    "' writes no file itself: this run computes its frames and keeps none of "
+                    "them; name a film that writes files (Film \"hemicube_vismap\", \"vismap\" "
+                    "or \"image\") to keep the results");
         return std::make_unique<NoopFilm>();
     }
 

@@ -1,6 +1,6 @@
 // Film "image" (pbrt-v1/v2/v3) and, from the same source, "rgb" (pbrt-v4; the compile
 // definition PBRT_RGB_FILM picks it): filters the samples with the scene's PixelFilter
-// (core/filter.h) and writes an OpenEXR file, or a PNG when the file name ends in .png.
+// (core/filter.h) and writes an OpenEXR file (.exr), or a PNG (.png).
 // Parameters: see info() below (the table is the only source).
 #include <cmath>
 #include <limits>
@@ -37,8 +37,9 @@ std::vector<ParamSpec> filmParams() {
         {"integer", "yresolution", PBRT_IMAGE_FILM_YRES, "image height in pixels"},
         {"float", "cropwindow", "0 1 0 1", "xmin xmax ymin ymax, fractions of the image to render"},
         {"string", "filename", "pbrt.exr",
-         "output path (relative to the working directory); .png writes PNG; a "
-         "sequence inserts .<frame> before the extension"}};
+         "output path (relative to the working directory): .exr writes OpenEXR, .png PNG, any "
+         "other extension is an error; its directory must exist; a sequence inserts .<frame> "
+         "before the extension"}};
     if (kRgbFilm) {
         const std::vector<ParamSpec> v4 = {
             {"integer", "pixelbounds", "",
@@ -74,8 +75,8 @@ class ImageFilm final : public Film {
             PluginCategory::Film,
             PBRT_IMAGE_FILM_NAME,
             "Filters the samples with the scene's PixelFilter (default: each pixel's average); "
-            "writes an RGB float OpenEXR image (or an 8-bit sRGB PNG when the file name ends "
-            "in .png).",
+            "writes an RGB float OpenEXR image (.exr) or an 8-bit sRGB PNG (.png), as the file "
+            "name's extension says.",
             filmParams(),
             {"image-output"},
             {},
@@ -110,6 +111,11 @@ class ImageFilm final : public Film {
         for (const char* name : ignored) params.raw().markUsed(name);
         std::string filename = params.getString("filename");
         if (filename.empty()) params.fail("filename", "'string filename' must not be empty");
+        // Refused before rendering: a long render must not end in a file it cannot write.
+        std::string unwritable = imageExtensionProblem(filename);
+        if (unwritable.empty()) unwritable = outputPathProblem(filename);
+        if (!unwritable.empty())
+            params.fail("filename", "cannot write '" + filename + "': " + unwritable);
 
         ImageGeometry g;
         g.xResolution = xres;

@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""Claims of the README and docs that hold as written: every test they cite exists, the counts
+they give for the bundled terrain and the pbrt-v2 bunny are the counts of the files, and the
+claim that the hardware and software PRT images agree states its conditions.
+
+Run by ctest with PBRT_SOURCE_DIR and PBRT_SHARED_SCENES_DIR set."""
+import glob
+import os
+import re
+import unittest
+
+SOURCE = os.environ["PBRT_SOURCE_DIR"]
+SHARED = os.environ["PBRT_SHARED_SCENES_DIR"]
+
+
+def read(path):
+    with open(os.path.join(SOURCE, path)) as f:
+        return f.read()
+
+
+def documents():
+    return ["README.md"] + sorted(os.path.relpath(p, SOURCE)
+                                  for p in glob.glob(os.path.join(SOURCE, "docs", "*.md")))
+
+
+def mesh_counts(path):
+    """(vertices, vertices no triangle uses) of the one trianglemesh in a pbrt file."""
+    with open(path) as f:
+        text = f.read()
+
+    def numbers(name):
+        return text.split('"%s"' % name, 1)[1].split("[", 1)[1].split("]", 1)[0].split()
+
+    vertices = len(numbers("point P")) // 3
+    used = {int(i) for i in numbers("integer indices")}
+    return vertices, vertices - len(used)
+
+
+def flat(text):
+    """Text with its line breaks (and a scene file's comment marks) folded into spaces."""
+    return re.sub(r"\s*\n#?\s*", " ", text)
+
+
+class Claims(unittest.TestCase):
+    def test_every_cited_test_exists(self):
+        sources = ""
+        for path in glob.glob(os.path.join(SOURCE, "tests", "**", "*.cpp"), recursive=True):
+            with open(path) as f:
+                sources += f.read()
+        defined = set(re.findall(r"TEST(?:_P|_F)?\(\s*(\w+),\s*(\w+)\)", sources))
+        cited = set()
+        for doc in documents():
+            cited |= {(m.group(1), m.group(2), doc)
+                      for m in re.finditer(r"`([A-Z]\w+)\.([A-Z]\w+)`", read(doc))}
+        self.assertTrue(cited)
+        for suite, name, doc in sorted(cited):
+            self.assertIn((suite, name), defined, "%s cites %s.%s" % (doc, suite, name))
+
+    def test_bunny_counts(self):
+        vertices, unused = mesh_counts(os.path.join(SHARED, "pbrt-v2", "geometry", "bunny.pbrt"))
+        frames = vertices - unused
+        self.assertEqual((vertices, unused), (35947, 1113))
+        readme = flat(read("README.md"))
+        self.assertIn("all {:,} vertices of the bunny".format(vertices), readme)
+        self.assertIn("{:,} frames ({:,} of the {:,} vertices belong to no triangle".format(
+            frames, unused, vertices), flat(read("docs/vismaps.md")))
+        scene = flat(read("scenes/bunny-vertices.pbrt"))
+        self.assertIn("{:,} of its {:,} vertices belong to no triangle".format(unused, vertices),
+                      scene)
+        self.assertIn("{:,} frames".format(frames), scene)
+        # 96 is how many fall within frames 0-1999, not the bunny's count.
+        for path in documents() + ["scenes/bunny-vertices.pbrt"]:
+            self.assertNotRegex(flat(read(path)), r"\b96\b (of its |of the )?vertices", path)
+
+    def test_terrain_counts(self):
+        vertices, _ = mesh_counts(os.path.join(SOURCE, "scenes", "geometry", "terrain.pbrt"))
+        self.assertIn("the {:,} vertices of a bundled terrain".format(vertices),
+                      flat(read("README.md")))
+
+    def test_prt_agreement_states_its_conditions(self):
+        readme = flat(read("README.md"))
+        claim = readme[readme.index("`diffuseprt` ray traces the result"):]
+        claim = claim[:claim.index("See [docs/prt.md]")]
+        self.assertIn("agree to float rounding", claim)
+        for condition in ["pixel-centre samples", '"integer supersample" 1',
+                          "`PrtRender.HardwareAndSoftwareAgree`", "as a scene such as prt-teapot"]:
+            self.assertIn(condition, claim)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
