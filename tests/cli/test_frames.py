@@ -134,6 +134,35 @@ class FramesOnSurfaces(unittest.TestCase):
         # (0.233 measured: Python's rounding puts some eyes a hair off their vertex).
         self.assertLess(means["embree, rule off"], 0.5)
 
+    def test_hemisphere_camera_frames_move_along_their_up(self):
+        """hemisphere_camera looks around its up: a frame on the floor with up +y moves along
+        +y (not along its view, which runs along the floor) and sees the whole sky."""
+        with tempfile.TemporaryDirectory() as tmp:
+            for extra, name in [("", "on"), (' "float normaloffset" 0', "off")]:
+                with open(os.path.join(tmp, name + ".pbrt"), "w") as f:
+                    f.write('Film "vismap" "string filename" "%s.vismap" '
+                            '"integer xresolution" 16 "integer yresolution" 8\n'
+                            'Sampler "stratified" "integer xsamples" 1 "integer ysamples" 1 '
+                            '"bool jitter" "false"\nCamera "hemisphere_camera"\n'
+                            'SurfaceIntegrator "visibility"\n'
+                            'Renderer "sequence_renderer" "point3 positions" [ 0.5 0 0.25 ] '
+                            '"vector3 views" [ 1 0 0 ] "vector3 ups" [ 0 1 0 ]%s\n'
+                            'WorldBegin\nShape "trianglemesh" "integer indices" [ 0 1 2  0 2 3 ] '
+                            '"point P" [ -4 0 -4  4 0 -4  4 0 4  -4 0 4 ]\nWorldEnd\n'
+                            % (name, extra))
+                r = run([PBRT, "--quiet", name + ".pbrt"], tmp)
+                self.assertEqual(r.returncode, 0, r.stderr)
+            r = subprocess.run([VISMAP, "stats", "--json", "on.0.vismap", "off.0.vismap"],
+                               cwd=tmp, capture_output=True, text=True, timeout=60)
+            on, off = [json.loads(line) for line in r.stdout.splitlines()]
+            self.assertEqual(on["position"][0], 0.5)
+            self.assertGreater(on["position"][1], 0)
+            self.assertEqual(on["position"][2], 0.25)
+            self.assertEqual(off["position"], [0.5, 0, 0.25])
+            self.assertEqual(on["visible_fraction"], 1.0)
+            print("hemisphere camera on the floor: visible", on["visible_fraction"],
+                  "(rule off:", off["visible_fraction"], ")")
+
 
 FOUR_FRAMES = """Film "hemicube_vismap" "string filename" "f.vismap"
     "integer xresolution" 8 "integer yresolution" 8
