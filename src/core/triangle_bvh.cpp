@@ -68,24 +68,17 @@ uint32_t TriangleBvh::build(uint32_t begin, uint32_t end, const std::vector<glm:
     return index;
 }
 
-void TriangleBvh::query(const Vec3& eye, const Vec3* normals, int planeCount,
-                        std::vector<uint32_t>& out) const {
+// Appends the triangles of every leaf whose box `reaches` accepts, descending only into the
+// boxes it accepts.
+template <typename Reaches>
+void TriangleBvh::collect(const Reaches& reaches, std::vector<uint32_t>& out) const {
     if (nodes_.empty()) return;
     uint32_t stack[64];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
         const Node& node = nodes_[stack[--top]];
-        bool outside = false;
-        for (int p = 0; p < planeCount && !outside; ++p) {
-            // The box corner farthest along the normal: if even it is behind, all are.
-            const Vec3& n = normals[p];
-            const Vec3 far(n.x >= 0 ? node.upper.x : node.lower.x,
-                           n.y >= 0 ? node.upper.y : node.lower.y,
-                           n.z >= 0 ? node.upper.z : node.lower.z);
-            outside = n.x * (far.x - eye.x) + n.y * (far.y - eye.y) + n.z * (far.z - eye.z) < 0;
-        }
-        if (outside) continue;
+        if (!reaches(node.lower, node.upper)) continue;
         if (node.count > 0) {
             out.insert(out.end(), triangles_.begin() + node.first,
                        triangles_.begin() + node.first + node.count);
@@ -96,25 +89,31 @@ void TriangleBvh::query(const Vec3& eye, const Vec3* normals, int planeCount,
     }
 }
 
+void TriangleBvh::query(const Vec3& eye, const Vec3* normals, int planeCount,
+                        std::vector<uint32_t>& out) const {
+    collect(
+        [&](const glm::vec3& lower, const glm::vec3& upper) {
+            for (int p = 0; p < planeCount; ++p) {
+                // The box corner farthest along the normal: if even it is behind, all are.
+                const Vec3& n = normals[p];
+                const Vec3 far(n.x >= 0 ? upper.x : lower.x, n.y >= 0 ? upper.y : lower.y,
+                               n.z >= 0 ? upper.z : lower.z);
+                if (n.x * (far.x - eye.x) + n.y * (far.y - eye.y) + n.z * (far.z - eye.z) < 0)
+                    return false;
+            }
+            return true;
+        },
+        out);
+}
+
 void TriangleBvh::overlapping(const Vec3& lower, const Vec3& upper,
                               std::vector<uint32_t>& out) const {
-    if (nodes_.empty()) return;
-    uint32_t stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        const Node& node = nodes_[stack[--top]];
-        if (node.lower.x > upper.x || node.lower.y > upper.y || node.lower.z > upper.z ||
-            node.upper.x < lower.x || node.upper.y < lower.y || node.upper.z < lower.z)
-            continue;
-        if (node.count > 0) {
-            out.insert(out.end(), triangles_.begin() + node.first,
-                       triangles_.begin() + node.first + node.count);
-        } else {
-            stack[top++] = node.first;
-            stack[top++] = node.right;
-        }
-    }
+    collect(
+        [&](const glm::vec3& nodeLower, const glm::vec3& nodeUpper) {
+            return !(nodeLower.x > upper.x || nodeLower.y > upper.y || nodeLower.z > upper.z ||
+                     nodeUpper.x < lower.x || nodeUpper.y < lower.y || nodeUpper.z < lower.z);
+        },
+        out);
 }
 
 }  // namespace pbrt

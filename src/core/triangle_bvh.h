@@ -36,6 +36,8 @@ class TriangleBvh {
         uint32_t count = 0;  // leaf: triangle count; inner: 0 (the right child follows left)
         uint32_t right = 0;  // inner: index of the right child
     };
+    template <typename Reaches>
+    void collect(const Reaches& reaches, std::vector<uint32_t>& out) const;
     uint32_t build(uint32_t begin, uint32_t end, const std::vector<glm::vec3>& centroids,
                    const std::vector<glm::vec3>& lower, const std::vector<glm::vec3>& upper);
     std::vector<Node> nodes_;

@@ -502,13 +502,15 @@ TEST_P(HardCaseClosure, InsideBoxRaysThroughVerticesAndEdges) {
 // (flat vertices, edges and corners), a thin slab (box 1 x 1 x 2^-8: at its corners the normal
 // is 0.008 rad from the big faces' normal, and the offset's component off the side faces is
 // below half a float spacing, so the frame would round onto the side faces' planes; see
-// offFloatVertex in sequence_renderer.cpp) and a tetrahedron (sharp corners whose normal cones
+// offsetOffFloat in core/surface_offset.h) and a tetrahedron (sharp corners whose normal cones
 // are narrow).
-TEST_P(HardCaseClosure, VerticesOfClosedAndConvexMeshes) {
-    struct Solid {
-        const char* name;
-        Mesh mesh;
-    };
+struct Solid {
+    const char* name;
+    Mesh mesh;
+};
+
+// The closed convex meshes of the closure cases, wound outwards.
+std::vector<Solid> convexSolids() {
     std::vector<Solid> solids;
     solids.push_back({"grid box", gridBox(gridCoordinates(4, 1))});
     solids.push_back({"slab", gridBox({-1, 1}, Vec3(0.0), 1.0)});
@@ -522,6 +524,11 @@ TEST_P(HardCaseClosure, VerticesOfClosedAndConvexMeshes) {
         tet.oriented(f[0], f[1], f[2],
                      (tet.points[f[0]] + tet.points[f[1]] + tet.points[f[2]]) / 3.0 - centroid);
     solids.push_back({"tetrahedron", tet});
+    return solids;
+}
+
+TEST_P(HardCaseClosure, VerticesOfClosedAndConvexMeshes) {
+    const std::vector<Solid> solids = convexSolids();
     for (const Solid& s : solids) {
         SCOPED_TRACE(s.name);
         for (const char* orientation : {"auto", "flip"}) {
@@ -1681,20 +1688,8 @@ class HardCaseOnSurface : public HardCase {
 // frame is then inside the closed mesh). Exact. Before the rule, Embree gave 0 at the outward
 // frames (the vertex's own triangles block every ray at t = 0).
 TEST_P(HardCaseOnSurface, ExplicitFramesAtVerticesOfConvexMeshes) {
-    std::vector<std::pair<const char*, Mesh>> solids;
-    solids.push_back({"grid box", gridBox(gridCoordinates(4, 1)).rounded()});
-    Mesh slab = gridBox({-1, 1}, Vec3(0.0), 1.0);
-    for (Vec3& p : slab.points) p *= Vec3(0.5, 0.5, 1.0 / 512);
-    solids.push_back({"slab", slab.rounded()});
-    Mesh tet;
-    for (const Vec3& p :
-         {Vec3(0.1, 0.2, 0.05), Vec3(3, 0.3, -0.2), Vec3(0.4, 2.5, 0.1), Vec3(0.7, 0.9, 1.75)})
-        tet.add(p);
-    const Vec3 centroid = (tet.points[0] + tet.points[1] + tet.points[2] + tet.points[3]) / 4.0;
-    for (std::array<int, 3> f : {std::array<int, 3>{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}})
-        tet.oriented(f[0], f[1], f[2],
-                     (tet.points[f[0]] + tet.points[f[1]] + tet.points[f[2]]) / 3.0 - centroid);
-    solids.push_back({"tetrahedron", tet.rounded()});
+    std::vector<Solid> solids = convexSolids();
+    for (Solid& solid : solids) solid.mesh = solid.mesh.rounded();
     const int R = backend() == "exact" ? 8 : 16;
     for (const auto& [name, mesh] : solids) {
         SCOPED_TRACE(name);
