@@ -64,6 +64,12 @@ add_test(NAME cli_claims COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(cli_claims PROPERTIES TIMEOUT 60 LABELS cli ENVIRONMENT
   "PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 
+# The maps of a fixed set of runs, byte for byte, against tests/golden/maps.sha256 (what a
+# refactoring keeps identical; --record rewrites the sums for an intended change).
+add_test(NAME cli_golden COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/test_golden.py)
+set_tests_properties(cli_golden PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
+
 # Malformed scenes (tests/data/malformed/) and damaged vismaps: exit 1 with a located error.
 add_test(NAME cli_malformed COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_malformed.py)
 set_tests_properties(cli_malformed PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
