@@ -1,5 +1,7 @@
 #include "core/plugin.h"
 
+#include "core/image_io.h"
+
 #include <charconv>
 #include <filesystem>
 #include <sstream>
@@ -123,6 +125,15 @@ bool PluginParams::getBool(std::string_view name) const {
 
 std::string PluginParams::getString(std::string_view name) const {
     return set_.getString(name, spec(name).defaultValue);
+}
+
+std::string PluginParams::getOutputPath(std::string_view name) const {
+    const std::string path = getString(name);
+    const std::string declaration = "'string " + std::string(name) + "'";
+    if (path.empty()) fail(name, declaration + " must not be empty");
+    const std::string problem = outputPathProblem(path);
+    if (!problem.empty()) fail(name, "cannot write '" + path + "': " + problem);
+    return path;
 }
 
 std::vector<int> PluginParams::getInts(std::string_view name) const {

@@ -94,6 +94,10 @@ class PluginParams {
     std::vector<double> getFloats(std::string_view name) const;
     std::vector<glm::dvec3> getPoint3s(std::string_view name) const;
     std::vector<glm::dvec3> getVector3s(std::string_view name) const;
+    // A file (or the base name of a sequence's files) the plugin will write: not empty, and one
+    // that can be created (its directory exists and is writable), else a scene error at the
+    // parameter, so that a long run, and --check, find out before the first frame.
+    std::string getOutputPath(std::string_view name) const;
     bool has(std::string_view name) const;  // written in the scene (not defaulted)
 
     // Where the parameter was written, or the directive if it was not.

@@ -230,6 +230,29 @@ class FrameRanges(unittest.TestCase):
             self.assertIn("none of the 3 frames 0:3 can be rendered", r.stderr)
             self.assertEqual(glob.glob(os.path.join(tmp, "*.vismap")), [])
 
+    def test_vismap_output_directory_is_checked_before_rendering(self):
+        """A sequence into a directory that does not exist stops before its first frame, and
+        --check says so too, whichever plugin writes the files."""
+        whole_face = ('Film "film_noop"\nSampler "hemicube_sampler" "integer xresolution" 1 '
+                      '"integer yresolution" 1\nCamera "hemicube_camera"\n'
+                      'SurfaceIntegrator "%s" "string filename" "missing/f.vismap"\n')
+        with tempfile.TemporaryDirectory() as tmp:
+            tail = "Renderer" + (FOUR_FRAMES % "").split("Renderer", 1)[1]
+            variants = {
+                "film": (FOUR_FRAMES % "").replace('"f.vismap"', '"missing/f.vismap"'),
+                "gl": whole_face % "opengl_hemicube_visibility_fast" + tail,
+                "exact": whole_face % "exact_visibility" + tail,
+            }
+            for name, text in variants.items():
+                with open(os.path.join(tmp, name + ".pbrt"), "w") as f:
+                    f.write(text)
+                for check in ([], ["--check"]):
+                    r = run([PBRT, "--quiet"] + check + [name + ".pbrt"], tmp)
+                    self.assertEqual(r.returncode, 1, (name, check, r.stderr))
+                    self.assertRegex(r.stderr, r"%s\.pbrt:\d+:\d+: error: cannot write "
+                                               r"'missing/f\.vismap': " % name)
+            self.assertEqual(sorted(os.listdir(tmp)), ["exact.pbrt", "film.pbrt", "gl.pbrt"])
+
     def test_film_noop_with_an_integrator_that_writes_nothing_warns(self):
         with tempfile.TemporaryDirectory() as tmp:
             with open(os.path.join(tmp, "s.pbrt"), "w") as f:

@@ -216,8 +216,9 @@ class Reliability(unittest.TestCase):
             f.write(SCENE.replace('"t.vismap"', '"no/such/dir/t.vismap"'))
         r = run([PBRT, "--quiet", scene], d)
         self.assertEqual(r.returncode, 1)
-        self.assertIn("cannot write 'no/such/dir/t.", r.stderr)
-        self.assertIn("No such file or directory", r.stderr)
+        # Found when the film is created, before the first frame, at the parameter.
+        self.assertRegex(r.stderr, r"s\.pbrt:1:\d+: error: cannot write 'no/such/dir/t\.vismap': "
+                                   r"the directory 'no/such/dir' does not exist")
 
     def test_bad_frame_fails_alone_and_is_named(self):
         d = self.fresh("badframe")

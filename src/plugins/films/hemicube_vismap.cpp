@@ -37,8 +37,7 @@ class HemicubeVismapFilm final : public Film {
                                            std::to_string(ny) + ") must be equal");
         std::string problem = validateHemicubeResolution(nx);
         if (!problem.empty()) params.fail("xresolution", "hemicube_vismap: " + problem);
-        std::string filename = params.getString("filename");
-        if (filename.empty()) params.fail("filename", "'string filename' must not be empty");
+        std::string filename = params.getOutputPath("filename");
         bool global = context.partnerProvides(PluginCategory::Camera, "hemicube-global");
         const VismapFrameType type = global ? VismapFrameType::Global : VismapFrameType::Local;
         // Refused before anything is allocated when one frame would not fit in memory: each

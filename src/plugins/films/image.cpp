@@ -109,11 +109,9 @@ class ImageFilm final : public Film {
                                            "savefp16", "colorspace",   "diagonal"}
                 : std::vector<const char*>{"writefrequency", "premultiplyalpha", "display"};
         for (const char* name : ignored) params.raw().markUsed(name);
-        std::string filename = params.getString("filename");
-        if (filename.empty()) params.fail("filename", "'string filename' must not be empty");
         // Refused before rendering: a long render must not end in a file it cannot write.
-        std::string unwritable = imageExtensionProblem(filename);
-        if (unwritable.empty()) unwritable = outputPathProblem(filename);
+        const std::string filename = params.getOutputPath("filename");
+        const std::string unwritable = imageExtensionProblem(filename);
         if (!unwritable.empty())
             params.fail("filename", "cannot write '" + filename + "': " + unwritable);
 

@@ -65,8 +65,7 @@ GlHemicubeIntegrator::Settings GlHemicubeIntegrator::readSettings(const PluginPa
                         "hemicube faces are square: 'integer xresolution' and "
                         "'integer yresolution' must be equal");
         s.resolution = nx;
-        s.filename = params.getString("filename");
-        if (s.filename.empty()) params.fail("filename", "'string filename' must not be empty");
+        s.filename = params.getOutputPath("filename");
     } else {
         s.resolution = context.film.xResolution;
         if (s.resolution <= 0)
