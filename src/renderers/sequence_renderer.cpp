@@ -1,32 +1,22 @@
 // Renderer "sequence_renderer": loads the scene once and renders one frame per camera placement
 // (the seed's sequence renderer). Placements come from the positions/views/ups lists, or from
 // every vertex of a mesh of the scene (its position, offset along its normal, and the normal as
-// the view). Frames run in parallel, each frame's blocks serially, so the bytes written do not
-// depend on the thread count; a film or integrator writing base.ext writes base.<frame>.ext.
+// the view), checks the frame range and moves frames off surfaces; the core's frame scheduler
+// (core/frame_scheduler.h) runs them (shards, resume, parallel frames or GL batches, progress,
+// stops, manifests). A film or integrator writing base.ext writes base.<frame>.ext.
 // Parameters: see info() below (the table is the only source).
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <limits>
-#include <map>
-#include <mutex>
+#include <cstdint>
 #include <optional>
 
 #include <glm/geometric.hpp>
-#include <glm/matrix.hpp>
 
+#include "core/frame_scheduler.h"
 #include "core/hemicube.h"
-#include "core/interrupt.h"
-#include "core/parallel.h"
 #include "core/plugin.h"
-#include "core/progress.h"
 #include "core/render_job.h"
 #include "core/scene.h"
-#include "core/shard.h"
 #include "core/stats.h"
 #include "core/surface_offset.h"
 #include "core/vertex_frames.h"
@@ -149,11 +139,10 @@ class SequenceRenderer final : public Renderer {
         begin = std::min(begin, count);
         end = std::min(end, count);
         // The run's frames [begin, end), of which this shard renders its part (core/shard.h).
-        const int64_t runBegin = begin, runEnd = end;
-        shardRange(runBegin, runEnd, ShardSpec{job.options.shardIndex, job.options.shardCount},
-                   &begin, &end);
-        const auto started = std::chrono::steady_clock::now();
-        const std::string startedAt = utcTimestamp();
+        FrameSchedule schedule = scheduleFrames(job, begin, end);
+        const int64_t runBegin = schedule.runBegin, runEnd = schedule.runEnd;
+        begin = schedule.shardBegin;
+        end = schedule.shardEnd;
         std::vector<int64_t> skippedFrames;
 
         // Explicit frames on a surface are moved off it as meshshape frames are
@@ -230,104 +219,10 @@ class SequenceRenderer final : public Renderer {
                                 "uses them, or their triangles have no area or their normals "
                                 "cancel)");
         placementTimer.reset();
-        const std::vector<FrameContext> shardFrames = frames;
-        if (resume_ || job.options.resume) frames = incompleteFrames(job, frames);
-        ProgressReporter progress(
-            static_cast<int64_t>(frames.size()), "Frames",
-            job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
-        std::vector<std::vector<std::string>> written(frames.size());
-        std::vector<double> frameSeconds(frames.size(), -1);  // -1: not rendered (stopped)
-        auto timedFrame = [&](size_t k, bool parallelBlocks) {
-            const auto t0 = std::chrono::steady_clock::now();
-            written[k] = renderFrame(job, frames[k], nullptr, parallelBlocks);
-            frameSeconds[k] =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        };
-        // From here a Ctrl-C lets the frames in flight finish (core/interrupt.h).
-        InterruptibleSection interruptible;
-        const bool parallelFrames = job.integrator.providesParallelFrames();
-        if (parallelFrames) {
-            std::atomic<int64_t> notStarted{0};
-            parallelFor(static_cast<int64_t>(frames.size()), [&](int64_t k) {
-                if (interruptRequested()) {
-                    ++notStarted;
-                    return;
-                }
-                timedFrame(static_cast<size_t>(k), /*parallelBlocks=*/false);
-                progress.update(1);
-            });
-            job.framesInterrupted = notStarted;
-        } else {
-            // In order, on this thread (GL integrators keep their context on it), in the
-            // batches the integrator asks for.
-            const size_t batch =
-                static_cast<size_t>(std::max(1, job.integrator.preferredBatchSize()));
-            for (size_t start = 0; start < frames.size(); start += batch) {
-                if (interruptRequested()) {
-                    job.framesInterrupted = static_cast<int64_t>(frames.size() - start);
-                    break;
-                }
-                size_t end = std::min(frames.size(), start + batch);
-                if (batch > 1)
-                    job.integrator.preprocessBatch(
-                        job.scene,
-                        std::vector<FrameContext>(frames.begin() + start, frames.begin() + end));
-                for (size_t k = start; k < end; ++k) {
-                    timedFrame(k, /*parallelBlocks=*/true);
-                    progress.update(1);
-                }
-            }
-        }
-        progress.finish();
-        for (const auto& w : written)
-            job.filesWritten.insert(job.filesWritten.end(), w.begin(), w.end());
-        if (!job.options.manifestPath.empty()) {
-            ShardManifest m;
-            m.scenes = job.options.sceneFiles;
-            m.shard = ShardSpec{job.options.shardIndex, job.options.shardCount};
-            m.runBegin = runBegin;
-            m.runEnd = runEnd;
-            m.shardBegin = begin;
-            m.shardEnd = end;
-            m.host = hostName();
-            std::error_code cwdError;
-            m.workingDirectory = std::filesystem::current_path(cwdError).string();
-            m.commandLine = job.options.commandLine;
-            m.started = startedAt;
-            std::map<int64_t, ManifestFrame> byFrame;
-            for (int64_t i : skippedFrames) byFrame[i] = ManifestFrame{i, "skipped", 0, {}};
-            for (const auto& failed : job.failedFrames)
-                byFrame[failed.first] = ManifestFrame{failed.first, "failed", 0, {}};
-            std::map<int64_t, size_t> todo;
-            for (size_t k = 0; k < frames.size(); ++k) todo[frames[k].index] = k;
-            for (const FrameContext& f : shardFrames) {
-                ManifestFrame mf{f.index, "resumed", 0, {}};
-                auto it = todo.find(f.index);
-                if (it != todo.end()) {
-                    const double t = frameSeconds[it->second];
-                    mf.status = t < 0 ? "interrupted" : "rendered";
-                    mf.seconds = std::max(t, 0.0);
-                }
-                if (mf.status != "interrupted") {
-                    std::vector<std::string> paths = job.film.frameFiles(f);
-                    for (const std::string& p : job.integrator.frameFiles(f)) paths.push_back(p);
-                    for (const std::string& p : paths) {
-                        std::optional<ManifestFile> described = describeFile(p);
-                        if (!described) {
-                            mf.status = "failed";
-                            continue;
-                        }
-                        mf.files.push_back(*described);
-                    }
-                }
-                byFrame[f.index] = mf;
-            }
-            for (auto& entry : byFrame) m.frames.push_back(std::move(entry.second));
-            m.seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-            writeShardManifest(job.options.manifestPath, m);
-            Stats::instance().addFileWritten(job.options.manifestPath);
-        }
+        schedule.frames = std::move(frames);
+        schedule.skippedFrames = std::move(skippedFrames);
+        schedule.resume = resume_ || job.options.resume;
+        runFrames(job, schedule);
     }
 
   private:
@@ -365,42 +260,6 @@ class SequenceRenderer final : public Renderer {
         int64_t n = 0;
         for (int64_t i = begin; i < end; ++i) n += !placements_[i].skip;
         return n;
-    }
-
-    static std::string hostName() {
-        char name[256] = {};
-        if (gethostname(name, sizeof name - 1) != 0) return "unknown";
-        return name;
-    }
-
-    // The frames whose files (the film's and the integrator's) are not all there and whole;
-    // the others are counted in job.framesResumed. A frame that writes no file at all is
-    // always rendered.
-    static std::vector<FrameContext> incompleteFrames(RenderJob& job,
-                                                      const std::vector<FrameContext>& frames) {
-        std::vector<uint8_t> complete(frames.size(), 0);
-        parallelFor(static_cast<int64_t>(frames.size()), [&](int64_t k) {
-            const FrameContext& f = frames[k];
-            bool any = false, all = true;
-            for (const std::string& path : job.film.frameFiles(f)) {
-                any = true;
-                all = all && job.film.frameFileComplete(path, f);
-            }
-            for (const std::string& path : job.integrator.frameFiles(f)) {
-                any = true;
-                all = all && job.integrator.frameFileComplete(path, f);
-            }
-            complete[k] = any && all;
-        });
-        std::vector<FrameContext> todo;
-        for (size_t k = 0; k < frames.size(); ++k) {
-            if (complete[k]) {
-                ++job.framesResumed;
-            } else {
-                todo.push_back(frames[k]);
-            }
-        }
-        return todo;
     }
 
     // False (with the reason) for a placement that cannot be oriented. The camera-to-world

@@ -164,6 +164,34 @@ class FramesOnSurfaces(unittest.TestCase):
                   "(rule off:", off["visible_fraction"], ")")
 
 
+class Manifests(unittest.TestCase):
+    def test_gl_batch_time_is_in_the_frames_seconds(self):
+        """The GL integrators render a batch of frames at once, before the frames' own steps:
+        each frame's manifest seconds include its share of the batch (before, the frames' seconds
+        left the batch out and summed to a small part of the shard's)."""
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "s.pbrt"), "w") as f:
+                f.write('Film "film_noop"\nSampler "hemicube_sampler" "integer xresolution" 1 '
+                        '"integer yresolution" 1\nCamera "hemicube_camera"\n'
+                        'SurfaceIntegrator "opengl_hemicube_visibility_fast" '
+                        '"string filename" "g.vismap"\n'
+                        'Renderer "sequence_renderer" "integer meshshape" 0\n'
+                        'WorldBegin\nInclude "%s"\nWorldEnd\n' % BUNNY)
+            r = run([PBRT, "--quiet", "--frames", "0:300", "--manifest", "m.txt", "s.pbrt"], tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            frames, shard = 0.0, None
+            with open(os.path.join(tmp, "m.txt")) as f:
+                for line in f:
+                    fields = line.rstrip("\n").split("\t")
+                    if fields[0] == "frame" and fields[2] == "rendered":
+                        frames += float(fields[3])
+                    elif fields[0] == "seconds":
+                        shard = float(fields[1])
+            print("GL frames' seconds %.3f of the shard's %.3f" % (frames, shard))
+            self.assertGreater(frames, 0.5 * shard)
+            self.assertLessEqual(frames, 1.01 * shard + 0.01)
+
+
 FOUR_FRAMES = """Film "hemicube_vismap" "string filename" "f.vismap"
     "integer xresolution" 8 "integer yresolution" 8
 Sampler "hemicube_sampler"

@@ -1,0 +1,180 @@
+#include "core/frame_scheduler.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include "core/interrupt.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/render_job.h"
+#include "core/shard.h"
+#include "core/stats.h"
+
+namespace pbrt {
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string hostName() {
+    char name[256] = {};
+    if (gethostname(name, sizeof name - 1) != 0) return "unknown";
+    return name;
+}
+
+// The frames whose files (the film's and the integrator's) are not all there and whole;
+// the others are counted in job.framesResumed. A frame that writes no file at all is
+// always rendered.
+std::vector<FrameContext> incompleteFrames(RenderJob& job,
+                                           const std::vector<FrameContext>& frames) {
+    std::vector<uint8_t> complete(frames.size(), 0);
+    parallelFor(static_cast<int64_t>(frames.size()), [&](int64_t k) {
+        const FrameContext& f = frames[k];
+        bool any = false, all = true;
+        for (const std::string& path : job.film.frameFiles(f)) {
+            any = true;
+            all = all && job.film.frameFileComplete(path, f);
+        }
+        for (const std::string& path : job.integrator.frameFiles(f)) {
+            any = true;
+            all = all && job.integrator.frameFileComplete(path, f);
+        }
+        complete[k] = any && all;
+    });
+    std::vector<FrameContext> todo;
+    for (size_t k = 0; k < frames.size(); ++k) {
+        if (complete[k]) {
+            ++job.framesResumed;
+        } else {
+            todo.push_back(frames[k]);
+        }
+    }
+    return todo;
+}
+
+}  // namespace
+
+FrameSchedule scheduleFrames(const RenderJob& job, int64_t runBegin, int64_t runEnd) {
+    FrameSchedule s;
+    s.runBegin = runBegin;
+    s.runEnd = runEnd;
+    shardRange(runBegin, runEnd, ShardSpec{job.options.shardIndex, job.options.shardCount},
+               &s.shardBegin, &s.shardEnd);
+    s.started = std::chrono::steady_clock::now();
+    s.startedAt = utcTimestamp();
+    return s;
+}
+
+void runFrames(RenderJob& job, const FrameSchedule& schedule) {
+    const std::vector<FrameContext>& shardFrames = schedule.frames;
+    const std::vector<FrameContext> frames =
+        schedule.resume ? incompleteFrames(job, shardFrames) : shardFrames;
+    ProgressReporter progress(
+        static_cast<int64_t>(frames.size()), "Frames",
+        job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
+    std::vector<std::vector<std::string>> written(frames.size());
+    std::vector<double> frameSeconds(frames.size(), -1);  // -1: not rendered (stopped)
+    auto timedFrame = [&](size_t k, bool parallelBlocks) {
+        const auto t0 = std::chrono::steady_clock::now();
+        written[k] = renderFrame(job, frames[k], nullptr, parallelBlocks);
+        frameSeconds[k] = secondsSince(t0);
+    };
+    // From here a Ctrl-C lets the frames in flight finish (core/interrupt.h).
+    InterruptibleSection interruptible;
+    const bool parallelFrames = job.integrator.providesParallelFrames();
+    if (parallelFrames) {
+        std::atomic<int64_t> notStarted{0};
+        parallelFor(static_cast<int64_t>(frames.size()), [&](int64_t k) {
+            if (interruptRequested()) {
+                ++notStarted;
+                return;
+            }
+            timedFrame(static_cast<size_t>(k), /*parallelBlocks=*/false);
+            progress.update(1);
+        });
+        job.framesInterrupted = notStarted;
+    } else {
+        // In order, on this thread (GL integrators keep their context on it), in the
+        // batches the integrator asks for.
+        const size_t batch = static_cast<size_t>(std::max(1, job.integrator.preferredBatchSize()));
+        for (size_t start = 0; start < frames.size(); start += batch) {
+            if (interruptRequested()) {
+                job.framesInterrupted = static_cast<int64_t>(frames.size() - start);
+                break;
+            }
+            size_t end = std::min(frames.size(), start + batch);
+            double batchSeconds = 0;
+            if (batch > 1) {
+                const auto t0 = std::chrono::steady_clock::now();
+                job.integrator.preprocessBatch(
+                    job.scene,
+                    std::vector<FrameContext>(frames.begin() + start, frames.begin() + end));
+                batchSeconds = secondsSince(t0);
+            }
+            for (size_t k = start; k < end; ++k) {
+                timedFrame(k, /*parallelBlocks=*/true);
+                // The batch rendered every frame of it at once: each gets its share.
+                frameSeconds[k] += batchSeconds / static_cast<double>(end - start);
+                progress.update(1);
+            }
+        }
+    }
+    progress.finish();
+    for (const auto& w : written)
+        job.filesWritten.insert(job.filesWritten.end(), w.begin(), w.end());
+    if (!job.options.manifestPath.empty()) {
+        ShardManifest m;
+        m.scenes = job.options.sceneFiles;
+        m.shard = ShardSpec{job.options.shardIndex, job.options.shardCount};
+        m.runBegin = schedule.runBegin;
+        m.runEnd = schedule.runEnd;
+        m.shardBegin = schedule.shardBegin;
+        m.shardEnd = schedule.shardEnd;
+        m.host = hostName();
+        std::error_code cwdError;
+        m.workingDirectory = std::filesystem::current_path(cwdError).string();
+        m.commandLine = job.options.commandLine;
+        m.started = schedule.startedAt;
+        std::map<int64_t, ManifestFrame> byFrame;
+        for (int64_t i : schedule.skippedFrames) byFrame[i] = ManifestFrame{i, "skipped", 0, {}};
+        for (const auto& failed : job.failedFrames)
+            byFrame[failed.first] = ManifestFrame{failed.first, "failed", 0, {}};
+        std::map<int64_t, size_t> todo;
+        for (size_t k = 0; k < frames.size(); ++k) todo[frames[k].index] = k;
+        for (const FrameContext& f : shardFrames) {
+            ManifestFrame mf{f.index, "resumed", 0, {}};
+            auto it = todo.find(f.index);
+            if (it != todo.end()) {
+                const double t = frameSeconds[it->second];
+                mf.status = t < 0 ? "interrupted" : "rendered";
+                mf.seconds = std::max(t, 0.0);
+            }
+            if (mf.status != "interrupted") {
+                std::vector<std::string> paths = job.film.frameFiles(f);
+                for (const std::string& p : job.integrator.frameFiles(f)) paths.push_back(p);
+                for (const std::string& p : paths) {
+                    std::optional<ManifestFile> described = describeFile(p);
+                    if (!described) {
+                        mf.status = "failed";
+                        continue;
+                    }
+                    mf.files.push_back(*described);
+                }
+            }
+            byFrame[f.index] = mf;
+        }
+        for (auto& entry : byFrame) m.frames.push_back(std::move(entry.second));
+        m.seconds = secondsSince(schedule.started);
+        writeShardManifest(job.options.manifestPath, m);
+        Stats::instance().addFileWritten(job.options.manifestPath);
+    }
+}
+
+}  // namespace pbrt
