@@ -476,6 +476,18 @@ Vismap makeVismap(VismapFrameType type, uint32_t width, uint32_t height, uint8_t
     return map;
 }
 
+void setVismapFrame(VismapHeader& header, const Mat4& cameraToWorld, int64_t frameIndex) {
+    // Normalizing a unit axis again would move it by an ulp.
+    auto unit = [](const glm::dvec3& v) {
+        const double length = glm::length(v);
+        return std::abs(length - 1) > 1e-12 && length > 0 ? v / length : v;
+    };
+    header.position = glm::dvec3(cameraToWorld[3]);
+    header.view = unit(glm::dvec3(cameraToWorld[2]));
+    header.up = unit(glm::dvec3(cameraToWorld[1]));
+    header.frameIndex = frameIndex;
+}
+
 Vismap makeCoverageVismap(VismapFrameType type, uint32_t width, uint32_t height, float fill) {
     Vismap map;
     map.header.frameType = type;

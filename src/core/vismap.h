@@ -167,6 +167,13 @@ Vismap makeVismap(VismapFrameType type, uint32_t width, uint32_t height, uint8_t
 // [0, 1].
 Vismap makeCoverageVismap(VismapFrameType type, uint32_t width, uint32_t height, float fill = 0);
 
+// The frame a map was rendered in, from its camera-to-world matrix: position (column 3), view
+// (+z, column 2) and up (+y, column 1), the axes normalized where they are not unit to 1e-12
+// (frames built by HemicubeFrame are, and keep their bits), and the frame index. Every writer
+// of a frame's vismap fills the header through this, so that the header, --resume's check
+// (vismapFileHoldsFrame) and the tools agree on one frame.
+void setVismapFrame(VismapHeader& header, const Mat4& cameraToWorld, int64_t frameIndex);
+
 // Recomputes the binary view of a CoverageFloat map: faces[f][k] = coverage[f][k] >= 0.5 (faces
 // resized to match coverage). No-op for other encodings.
 void vismapUpdateBinaryView(Vismap& map);

@@ -1,9 +1,5 @@
 #include "core/vismap_accumulator.h"
 
-#include <cmath>
-
-#include <glm/geometric.hpp>
-
 namespace pbrt {
 
 VismapAccumulator::VismapAccumulator(VismapFrameType type, uint32_t width, uint32_t height)
@@ -16,15 +12,7 @@ VismapAccumulator::VismapAccumulator(VismapFrameType type, uint32_t width, uint3
 
 Vismap VismapAccumulator::finish(const Mat4& cameraToWorld, int64_t frameIndex) const {
     Vismap map = makeVismap(type_, width_, height_, 0);
-    map.header.position = glm::dvec3(cameraToWorld[3]);
-    // The frame's axes are unit by construction; normalizing again would move them by an ulp.
-    auto unit = [](glm::dvec3 v) {
-        double length = glm::length(v);
-        return std::abs(length - 1) > 1e-12 && length > 0 ? v / length : v;
-    };
-    map.header.view = unit(glm::dvec3(cameraToWorld[2]));
-    map.header.up = unit(glm::dvec3(cameraToWorld[1]));
-    map.header.frameIndex = frameIndex;
+    setVismapFrame(map.header, cameraToWorld, frameIndex);
     const size_t perFace = static_cast<size_t>(width_) * height_;
     for (int f = 0; f < faces_; ++f)
         for (size_t t = 0; t < perFace; ++t) {

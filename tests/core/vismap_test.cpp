@@ -1320,5 +1320,25 @@ TEST(VismapCoverageTest, FileHoldsFrameRespectsTheEncoding) {
                                       VismapTexelEncoding::CoverageFloat));
 }
 
+// One place fills a frame's header from its camera matrix: unit axes keep their bits, others
+// are normalized (a LookAt camera with a Scale), the position and index are copied.
+TEST(VismapFrame, HeaderFromTheCameraMatrix) {
+    Mat4 c(1.0);
+    c[1] = glm::dvec4(0.6, 0.8, 0.0, 0.0);
+    c[2] = glm::dvec4(0.0, 0.0, 1.0000000000000002, 0.0);
+    c[3] = glm::dvec4(1.5, -2.0, 3.25, 1.0);
+    VismapHeader h;
+    setVismapFrame(h, c, 17);
+    EXPECT_EQ(h.position, glm::dvec3(1.5, -2.0, 3.25));
+    EXPECT_EQ(h.up, glm::dvec3(0.6, 0.8, 0.0));
+    EXPECT_EQ(h.view, glm::dvec3(0.0, 0.0, 1.0000000000000002));
+    EXPECT_EQ(h.frameIndex, 17);
+    c[1] = glm::dvec4(0.0, 2.0, 0.0, 0.0);
+    c[2] = glm::dvec4(0.0, 0.0, -0.5, 0.0);
+    setVismapFrame(h, c, 3);
+    EXPECT_EQ(h.up, glm::dvec3(0.0, 1.0, 0.0));
+    EXPECT_EQ(h.view, glm::dvec3(0.0, 0.0, -1.0));
+}
+
 }  // namespace
 }  // namespace pbrt

@@ -124,11 +124,7 @@ void GlHemicubeIntegrator::preprocessBatch(const Scene& scene,
         // The fast path: the frame's vismap, straight from the readback.
         Vismap map = makeVismap(settings_.global ? VismapFrameType::Global : VismapFrameType::Local,
                                 static_cast<uint32_t>(R), static_cast<uint32_t>(R), 0);
-        const Mat4& c = todo[k]->cameraToWorld;
-        map.header.position = glm::dvec3(c[3]);
-        map.header.view = glm::dvec3(c[2]);
-        map.header.up = glm::dvec3(c[1]);
-        map.header.frameIndex = todo[k]->index;
+        setVismapFrame(map.header, todo[k]->cameraToWorld, todo[k]->index);
         for (int f = 0; f < F; ++f)
             for (size_t t = 0; t < static_cast<size_t>(R) * R; ++t)
                 map.faces[f][t] = faces[k][f * static_cast<size_t>(R) * R + t] ? 0 : 1;

@@ -129,10 +129,7 @@ class ExactVisibility final : public SurfaceIntegrator {
 
         Vismap map = makeCoverageVismap(frameType(), static_cast<uint32_t>(R),
                                         static_cast<uint32_t>(R), 0.0f);
-        map.header.position = glm::dvec3(c[3]);
-        map.header.view = glm::dvec3(c[2]);
-        map.header.up = glm::dvec3(c[1]);
-        map.header.frameIndex = frame.index;
+        setVismapFrame(map.header, c, frame.index);
         map.header.exactVisible = exact.visibleFraction;
         map.header.exactCosineWeighted = exact.cosineWeightedVisible;
         for (size_t f = 0; f < exact.visible.size(); ++f)
