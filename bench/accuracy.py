@@ -14,7 +14,7 @@ Methods (each the same per-vertex visibility, through the real `pbrt` and `pbrt-
   embree-hemisphere-jitter hemisphere_camera with one random ray in each pixel (stratified)
   exact                    exact_visibility: beam-traced hemicubes, the exact fractions (their
                            only error is rounding; R sets the size of the coverage map only)
-Scenes: analytic occluders with closed forms (src/core/references.h), at several distances and
+Scenes: analytic occluders with closed forms (tests/support/references.h), at several distances and
 tilts, some straddling the horizon; and real meshes from ../shared/scenes (the bunny; the
 killeroo at Loop levels 0 to 3), against the exact method (exact_visibility).
 Each point: |error| of the cosine-weighted and the unweighted visible fraction (mean over the

@@ -8,6 +8,8 @@ file(GLOB core_test_sources CONFIGURE_DEPENDS core/*_test.cpp)
 add_executable(core_tests ${core_test_sources})
 target_link_libraries(core_tests PRIVATE pbrt_core GTest::gtest GTest::gtest_main)
 target_compile_options(core_tests PRIVATE ${PBRT_WARNING_FLAGS})
+# tests/support: the closed-form references (the test oracle), shared by the test suites.
+target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(core_tests PRIVATE
   PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}"
   PBRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -29,6 +31,7 @@ file(GLOB pipeline_test_sources CONFIGURE_DEPENDS plugins/*_test.cpp integration
 add_executable(pipeline_tests ${pipeline_test_sources})
 target_link_libraries(pipeline_tests PRIVATE pbrt_core GTest::gtest GTest::gtest_main)
 target_compile_options(pipeline_tests PRIVATE ${PBRT_WARNING_FLAGS})
+target_include_directories(pipeline_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pipeline_tests PRIVATE
   PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}"
   PBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -112,6 +115,7 @@ file(GLOB beam_test_sources CONFIGURE_DEPENDS beam/*_test.cpp)
 add_executable(beam_tests ${beam_test_sources})
 target_link_libraries(beam_tests PRIVATE pbrt_beam pbrt_core GTest::gtest GTest::gtest_main)
 target_compile_options(beam_tests PRIVATE ${PBRT_WARNING_FLAGS})
+target_include_directories(beam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(beam_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 add_test(NAME cli_cluster COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cluster.py)

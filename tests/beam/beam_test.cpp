@@ -15,7 +15,7 @@
 #include "beam/beam_tracer.h"
 #include "beam/polygon.h"
 #include "core/hemicube.h"
-#include "core/references.h"
+#include "support/references.h"
 
 namespace pbrt::beam {
 namespace {

@@ -12,7 +12,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "core/references.h"
+#include "support/references.h"
 
 namespace pbrt {
 namespace {

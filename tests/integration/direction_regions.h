@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "core/hemicube.h"
-#include "core/references.h"
+#include "support/references.h"
 #include "core/vismap.h"
 #include "core/vismap_stats.h"
 

@@ -38,7 +38,7 @@
 #include "core/loader.h"
 #include "core/memory.h"
 #include "core/parser.h"
-#include "core/references.h"
+#include "support/references.h"
 #include "core/render_job.h"
 #include "core/vertex_frames.h"
 #include "core/vismap.h"

@@ -41,7 +41,7 @@
 #include "core/loader.h"
 #include "core/parallel.h"
 #include "core/parser.h"
-#include "core/references.h"
+#include "support/references.h"
 #include "core/render_job.h"
 #include "core/stats.h"
 #include "core/vismap.h"
@@ -384,7 +384,7 @@ TEST_P(VismapClosures, ConvexMeshVerticesSeeEverything) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// 2. Closed-form references (src/core/references.h), each within its boundary-texel bound.
+// 2. Closed-form references (tests/support/references.h), each within its boundary-texel bound.
 
 // A coaxial disk of radius r at height h (the exact quadric) blocks the cap of half-angle
 // atan(r / h) about the normal. R = 16, 32, 64, 128.

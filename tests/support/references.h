@@ -5,6 +5,8 @@
 //   unweighted:     (1/(2 pi)) * solid angle of the unoccluded directions.
 // Both are 1 for an empty hemisphere. Derivations: docs/hemicube.md ("Closed-form references").
 // Inputs outside a case's domain are clamped to its limits, so no case returns NaN.
+// The test oracle: it lives with the tests (core, pipeline and beam suites), not in the core
+// the plugins link, so no renderer can compute a map from the answer it is checked against.
 #pragma once
 
 #include <cmath>
