@@ -125,7 +125,7 @@ const pbrt::PluginInfo* tableOf(pbrt::PluginRegistry& registry, pbrt::PluginCate
 pbrt::PluginSpec& outputSpec(const char* flag, std::initializer_list<const char*> names,
                              pbrt::SceneDescription& d, pbrt::PluginRegistry& registry) {
     const pbrt::PluginInfo* film = tableOf(registry, pbrt::PluginCategory::Film, d.film.name);
-    if (!film || !film->providesCapability("no-output")) return d.film;
+    if (!film || !film->providesCapability(pbrt::Capability::NoOutput)) return d.film;
     const std::string name = d.surfaceIntegrator.given()
                                  ? d.surfaceIntegrator.name
                                  : pbrt::defaultPluginName(pbrt::PluginCategory::Integrator);
@@ -411,7 +411,7 @@ int main(int argc, char** argv) {
             job.options.commandLine.assign(argv, argv + argc);
             const pbrt::ResolvedPlugin* renderer = loaded.find(pbrt::PluginCategory::Renderer);
             if ((options.shard.count > 1 || !options.manifest.empty()) && renderer &&
-                !renderer->module->info->providesCapability("sequence"))
+                !renderer->module->info->providesCapability(pbrt::Capability::Sequence))
                 throw pbrt::UsageError(
                     "--shard and --manifest split a sequence: name Renderer "
                     "\"sequence_renderer\" (renderer '" +

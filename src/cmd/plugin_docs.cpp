@@ -11,9 +11,9 @@
 namespace pbrt {
 
 namespace {
-std::string joined(const std::vector<std::string>& items) {
+std::string joined(const std::vector<Capability>& items) {
     std::string out;
-    for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
+    for (Capability c : items) out += (out.empty() ? "" : ", ") + std::string(capabilityName(c));
     return out;
 }
 
@@ -54,8 +54,8 @@ std::string describePlugin(const PluginInfo& info) {
     }
     if (!info.provides.empty()) out << "\n  provides: " << joined(info.provides) << "\n";
     for (const Requirement& r : info.requirements)
-        out << "  requires: a " << categoryNoun(r.category) << " providing '" << r.capability
-            << "' (" << r.advice << ")\n";
+        out << "  requires: a " << categoryNoun(r.category) << " providing '"
+            << capabilityName(r.capability) << "' (" << r.advice << ")\n";
     return out.str();
 }
 
@@ -92,8 +92,8 @@ std::string pluginReferenceMarkdown(const std::vector<const PluginInfo*>& plugin
             parameterTable(out, *p);
             if (!p->provides.empty()) out << "\nProvides: " << joined(p->provides) << ".\n";
             for (const Requirement& r : p->requirements)
-                out << "\nRequires a " << categoryNoun(r.category) << " providing `" << r.capability
-                    << "` (" << r.advice << ").\n";
+                out << "\nRequires a " << categoryNoun(r.category) << " providing `"
+                    << capabilityName(r.capability) << "` (" << r.advice << ").\n";
         }
     }
     out << "\n## Pixel filters\n\n"

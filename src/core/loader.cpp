@@ -153,7 +153,7 @@ std::unique_ptr<T> create(const ResolvedPlugin& r, const CreateContext& context,
 
 void warnDescriptions(const SceneDescription& d, const ResolvedPlugin& integrator,
                       Diagnostics& diag) {
-    if (integrator.module->info->providesCapability("shading")) return;
+    if (integrator.module->info->providesCapability(Capability::Shading)) return;
     const std::string why =
         "kept as a description: surface integrator '" + integrator.name + "' does not shade";
     for (const MaterialDesc& m : d.materials)
@@ -313,8 +313,9 @@ std::vector<std::string> compatibilityConflicts(const std::vector<ResolvedPlugin
             if (other->module->info->providesCapability(req.capability)) continue;
             std::string message = std::string(categoryNoun(r.category)) + " '" + r.name +
                                   "' needs a " + categoryNoun(req.category) + " that provides '" +
-                                  req.capability + "', but " + categoryNoun(req.category) + " '" +
-                                  other->name + "' does not; " + req.advice;
+                                  capabilityName(req.capability) + "', but " +
+                                  categoryNoun(req.category) + " '" + other->name + "' does not; " +
+                                  req.advice;
             SourceLocation where = r.spec
                                        ? r.spec->location
                                        : (other->spec ? other->spec->location : SourceLocation{});
@@ -328,8 +329,9 @@ LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry, Diagn
     LoadedScene out;
     for (PluginCategory c : {PluginCategory::Film, PluginCategory::Sampler, PluginCategory::Camera,
                              PluginCategory::Integrator, PluginCategory::Renderer}) {
-        const bool imageOutput = !out.resolved.empty() &&
-                                 !out.resolved[0].module->info->providesCapability("vismap-output");
+        const bool imageOutput =
+            !out.resolved.empty() &&
+            !out.resolved[0].module->info->providesCapability(Capability::VismapOutput);
         out.resolved.push_back(resolve(d, c, registry, diag, imageOutput));
     }
 

@@ -78,8 +78,8 @@ const char* PluginInfo::nounText() const {
     return noun.empty() ? categoryNoun(category) : noun.c_str();
 }
 
-bool PluginInfo::providesCapability(std::string_view capability) const {
-    for (const std::string& c : provides)
+bool PluginInfo::providesCapability(Capability capability) const {
+    for (Capability c : provides)
         if (c == capability) return true;
     return false;
 }

@@ -21,6 +21,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "core/capability.h"
 #include "core/error.h"
 #include "core/mesh.h"
 #include "core/params.h"
@@ -57,7 +58,7 @@ struct ParamSpec {
 // "The chosen plugin of `category` must provide `capability`"; advice says what to use instead.
 struct Requirement {
     PluginCategory category;
-    std::string capability;
+    Capability capability;
     std::string advice;  // e.g. "use Sampler \"hemicube_sampler\""
 };
 
@@ -66,7 +67,7 @@ struct PluginInfo {
     std::string name;
     std::string summary;  // one line
     std::vector<ParamSpec> params;
-    std::vector<std::string> provides;      // capabilities offered to the other plugins
+    std::vector<Capability> provides;       // capabilities offered to the other plugins
     std::vector<Requirement> requirements;  // checked by the loader before rendering
     std::string details;                    // optional longer text for the reference page
     // What messages call it where the category's noun does not fit: the shading tables
@@ -76,7 +77,7 @@ struct PluginInfo {
     const char* nounText() const;  // noun, or categoryNoun(category)
 
     const ParamSpec* findParam(std::string_view name) const;
-    bool providesCapability(std::string_view capability) const;
+    bool providesCapability(Capability capability) const;
 };
 
 // A plugin's parameters, checked against its table. Getters take defaults from the table, so a
@@ -275,7 +276,7 @@ struct CreateContext {
     const PluginInfo* chosen[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
 
     const PluginInfo* chosenIn(PluginCategory c) const { return chosen[static_cast<int>(c)]; }
-    bool partnerProvides(PluginCategory c, std::string_view capability) const {
+    bool partnerProvides(PluginCategory c, Capability capability) const {
         const PluginInfo* info = chosenIn(c);
         return info && info->providesCapability(capability);
     }

@@ -123,9 +123,9 @@ std::optional<Vec3> offsetFromSurface(const SurfaceProximity& surfaces, const Ve
 }
 
 int surfaceOffsetAxis(const CreateContext& context) {
-    if (context.partnerProvides(PluginCategory::Camera, "axis-up")) return 1;
-    if (context.partnerProvides(PluginCategory::Camera, "hemicube-rays") ||
-        context.partnerProvides(PluginCategory::Camera, "hemisphere"))
+    if (context.partnerProvides(PluginCategory::Camera, Capability::AxisUp)) return 1;
+    if (context.partnerProvides(PluginCategory::Camera, Capability::HemicubeRays) ||
+        context.partnerProvides(PluginCategory::Camera, Capability::Hemisphere))
         return 2;
     return 0;
 }

@@ -56,7 +56,7 @@ class SequenceRenderer final : public Renderer {
              {"bool", "resume", "false",
               "skip the frames whose files an earlier run left complete and valid (as "
               "--resume on the command line)"}},
-            {"sequence"},
+            {Capability::Sequence},
             {}};
         return kInfo;
     }
@@ -75,7 +75,8 @@ class SequenceRenderer final : public Renderer {
                             orientation + "\"");
         // The hemisphere cameras look around their +y (up) axis, the hemicube cameras around
         // +z (view): a mesh frame points whichever the camera uses at the normal.
-        r->frameOptions_.normalIsUp = context.partnerProvides(PluginCategory::Camera, "axis-up");
+        r->frameOptions_.normalIsUp =
+            context.partnerProvides(PluginCategory::Camera, Capability::AxisUp);
         r->offsetAxis_ = surfaceOffsetAxis(context);
         if (!(r->frameOptions_.normalOffset >= 0) || !std::isfinite(r->frameOptions_.normalOffset))
             params.fail("normaloffset", "'float normaloffset' must be finite and >= 0");

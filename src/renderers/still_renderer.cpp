@@ -26,7 +26,7 @@ class StillRenderer final : public Renderer {
               "view; the up of hemisphere_camera), in units of the largest absolute coordinate "
               "of the scene's surfaces, as sequence_renderer moves its frames (default 2^-20; "
               "0 leaves the eye where it is)"}},
-            {"still"},
+            {Capability::Still},
             {}};
         return kInfo;
     }

@@ -7,7 +7,7 @@
 namespace pbrt {
 
 Requirement shadingRayQueries() {
-    return {PluginCategory::Accelerator, "ray-queries",
+    return {PluginCategory::Accelerator, Capability::RayQueries,
             "use Accelerator \"embree\" or \"objectlist\""};
 }
 

@@ -18,7 +18,7 @@ class CountingFilm final : public pbrt::Film {
             {{"integer", "xresolution", "8", "width"},
              {"integer", "yresolution", "8", "height"},
              {"string", "filename", "counting.txt", "output text file"}},
-            {"image-output"},
+            {pbrt::Capability::ImageOutput},
             {}};
         return kInfo;
     }

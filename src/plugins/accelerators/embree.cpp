@@ -30,7 +30,7 @@ class EmbreeAccelerator final : public Accelerator {
              {"string", "quality", "medium", "BVH build quality: low, medium or high"},
              {"bool", "exactquadrics", "true",
               "intersect spheres and disks exactly (false: use their tessellation)"}},
-            {"ray-queries", "exact-quadrics"},
+            {Capability::RayQueries, Capability::ExactQuadrics},
             {}};
         return kInfo;
     }

@@ -21,7 +21,7 @@ class ObjectListAccelerator final : public Accelerator {
             "A flat list of all primitives, no acceleration (watertight triangle test).",
             {{"bool", "exactquadrics", "true",
               "intersect spheres and disks exactly (false: use their tessellation)"}},
-            {"ray-queries", "exact-quadrics", "flat-list"},
+            {Capability::RayQueries, Capability::ExactQuadrics, Capability::FlatList},
             {}};
         return kInfo;
     }

@@ -21,7 +21,7 @@ class EnvironmentCamera final : public Camera {
              {"float", "frameaspectratio", "", "accepted for pbrt compatibility; unused"},
              {"float", "screenwindow", "", "accepted for pbrt compatibility; unused"},
              {"string", "mapping", "equirect", "pbrt-v4 'spherical' mapping; only equirect"}},
-            {"image-rays"},
+            {Capability::ImageRays},
             {}};
         return kInfo;
     }

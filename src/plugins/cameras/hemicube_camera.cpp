@@ -17,8 +17,9 @@ class HemicubeCamera final : public Camera {
             "Rays through the texel centres of the hemicube above the camera, in the camera frame "
             "(view = top face).",
             {},
-            {"hemicube-rays", "hemicube-local", "axis-view"},
-            {{PluginCategory::Sampler, "hemicube-faces", "use Sampler \"hemicube_sampler\""}}};
+            {Capability::HemicubeRays, Capability::HemicubeLocal, Capability::AxisView},
+            {{PluginCategory::Sampler, Capability::HemicubeFaces,
+              "use Sampler \"hemicube_sampler\""}}};
         return kInfo;
     }
 

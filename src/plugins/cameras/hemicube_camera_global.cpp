@@ -17,8 +17,9 @@ class HemicubeCameraGlobal final : public Camera {
             "Rays through the texel centres of all six cube-map faces at the camera position, in "
             "world axes.",
             {},
-            {"hemicube-rays", "hemicube-global"},
-            {{PluginCategory::Sampler, "hemicube-faces", "use Sampler \"hemicube_sampler\""}}};
+            {Capability::HemicubeRays, Capability::HemicubeGlobal},
+            {{PluginCategory::Sampler, Capability::HemicubeFaces,
+              "use Sampler \"hemicube_sampler\""}}};
         return kInfo;
     }
 

@@ -22,7 +22,7 @@ class HemisphereCamera final : public Camera {
             "The hemisphere about the camera's up (+y) axis in latitude-longitude layout (seed "
             "B.2).",
             {},
-            {"image-rays", "hemisphere", "axis-up"},
+            {Capability::ImageRays, Capability::Hemisphere, Capability::AxisUp},
             {}};
         return kInfo;
     }

@@ -21,7 +21,7 @@ class HemisphereCameraGlobal final : public Camera {
             "The hemisphere about the world +y axis at the camera position, latitude-longitude "
             "layout.",
             {},
-            {"image-rays", "hemisphere", "hemisphere-global"},
+            {Capability::ImageRays, Capability::Hemisphere, Capability::HemisphereGlobal},
             {}};
         return kInfo;
     }

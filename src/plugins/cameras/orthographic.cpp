@@ -18,7 +18,7 @@ class OrthographicCamera final : public Camera {
              {"float", "screenwindow", "", "xmin xmax ymin ymax of the screen window"},
              {"float", "shutteropen", "0", "shutter open time (motion is not simulated)"},
              {"float", "shutterclose", "1", "shutter close time"}},
-            {"image-rays"},
+            {Capability::ImageRays},
             {}};
         return kInfo;
     }

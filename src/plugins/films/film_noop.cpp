@@ -21,7 +21,7 @@ class NoopFilm final : public Film {
              {"integer", "xresolution", "",
               "refused, like filename: the integrator's sets the face resolution"},
              {"integer", "yresolution", "", "refused, like filename"}},
-            {"no-output", "cube-faces"},
+            {Capability::NoOutput, Capability::CubeFaces},
             {},
             "The whole-face integrators (opengl_hemicube_visibility_fast, "
             "opengl_hemicube_visibility_fast_global, exact_visibility) need it and write each "

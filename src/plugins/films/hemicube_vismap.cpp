@@ -22,8 +22,8 @@ class HemicubeVismapFilm final : public Film {
               "output path; a sequence writes base.<frame>.ext"},
              {"integer", "xresolution", "32", "texels per face side (even)"},
              {"integer", "yresolution", "32", "must equal xresolution"}},
-            {"cube-faces", "vismap-output"},
-            {{PluginCategory::Camera, "hemicube-rays",
+            {Capability::CubeFaces, Capability::VismapOutput},
+            {{PluginCategory::Camera, Capability::HemicubeRays,
               "use Camera \"hemicube_camera\" or \"hemicube_camera_global\""}}};
         return kInfo;
     }
@@ -38,7 +38,7 @@ class HemicubeVismapFilm final : public Film {
         std::string problem = validateHemicubeResolution(nx);
         if (!problem.empty()) params.fail("xresolution", "hemicube_vismap: " + problem);
         std::string filename = params.getOutputPath("filename");
-        bool global = context.partnerProvides(PluginCategory::Camera, "hemicube-global");
+        bool global = context.partnerProvides(PluginCategory::Camera, Capability::HemicubeGlobal);
         const VismapFrameType type = global ? VismapFrameType::Global : VismapFrameType::Local;
         // Refused before anything is allocated when one frame would not fit in memory: each
         // texel of each face takes 8 bytes to accumulate (VismapAccumulator) and 1 in the map.

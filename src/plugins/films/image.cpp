@@ -78,7 +78,7 @@ class ImageFilm final : public Film {
             "writes an RGB float OpenEXR image (.exr) or an 8-bit sRGB PNG (.png), as the file "
             "name's extension says.",
             filmParams(),
-            {"image-output"},
+            {Capability::ImageOutput},
             {},
             "A sample counts towards every pixel whose centre lies within the filter's radius, "
             "with the filter's weight; each pixel is its weighted sum over the sum of its "

@@ -20,8 +20,8 @@ class VismapFilm final : public Film {
               "output path; a sequence writes base.<frame>.ext"},
              {"integer", "xresolution", "64", "image width"},
              {"integer", "yresolution", "32", "image height"}},
-            {"image-output", "vismap-output"},
-            {{PluginCategory::Camera, "image-rays",
+            {Capability::ImageOutput, Capability::VismapOutput},
+            {{PluginCategory::Camera, Capability::ImageRays,
               "use an image camera such as Camera \"hemisphere_camera\" (for hemicube cameras "
               "use Film \"hemicube_vismap\")"}}};
         return kInfo;

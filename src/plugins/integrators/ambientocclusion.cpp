@@ -19,7 +19,7 @@ class AmbientOcclusionIntegrator final : public ShadingIntegrator {
              {"float", "maxdistance", "1e30", "occluders farther than this are ignored"},
              {"bool", "cossample", "true",
               "cosine-weighted directions (false: uniform, weighted by the cosine)"}},
-            {"ambient-occlusion"},
+            {Capability::AmbientOcclusion},
             {shadingRayQueries()}};
         return kInfo;
     }

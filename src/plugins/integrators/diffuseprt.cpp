@@ -24,7 +24,7 @@ class DiffusePrtIntegrator final : public ShadingIntegrator {
             "Diffuse precomputed radiance transfer per vertex (spherical harmonics or Haar "
             "wavelets), relit by the scene's environment; ray traced.",
             prt::relightParamSpecs(),
-            {"shading", "prt"},
+            {Capability::Shading, Capability::Prt},
             {shadingRayQueries()}};
         return kInfo;
     }

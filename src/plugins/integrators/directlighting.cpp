@@ -20,7 +20,7 @@ class DirectLightingIntegrator final : public ShadingIntegrator {
              {"string", "strategy", "all",
               "'all': every light, each with its nsamples samples; 'one': one light chosen at "
               "random per sample"}},
-            {"shading"},
+            {Capability::Shading},
             {shadingRayQueries()}};
         return kInfo;
     }

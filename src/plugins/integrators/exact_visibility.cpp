@@ -38,10 +38,10 @@ class ExactVisibility final : public SurfaceIntegrator {
              {"integer", "quadricsegments", "4096",
               "sides of the polygon that stands in for the outline of a sphere or disk (kept "
               "at the true solid angle or area; the rest is of order segments^-4)"}},
-            {"visibility", "exact"},
-            {{PluginCategory::Camera, "hemicube-rays",
+            {Capability::Visibility, Capability::Exact},
+            {{PluginCategory::Camera, Capability::HemicubeRays,
               "use Camera \"hemicube_camera\" (or \"hemicube_camera_global\" for cube maps)"},
-             {PluginCategory::Film, "no-output",
+             {PluginCategory::Film, Capability::NoOutput,
               "use Film \"film_noop\": this integrator writes the vismaps itself"}},
             "Use it as the fast OpenGL integrators: Sampler \"hemicube_sampler\" \"integer "
             "xresolution\" 1 \"integer yresolution\" 1, Film \"film_noop\". The frame is the "
@@ -72,7 +72,7 @@ class ExactVisibility final : public SurfaceIntegrator {
         std::string problem = validateHemicubeResolution(nx);
         if (!problem.empty()) params.fail("xresolution", "exact_visibility: " + problem);
         s.resolution = nx;
-        s.global = context.partnerProvides(PluginCategory::Camera, "hemicube-global");
+        s.global = context.partnerProvides(PluginCategory::Camera, Capability::HemicubeGlobal);
         // Per frame in flight: each face's visible fractions and covered solid angles (doubles),
         // the coverage map (floats) and its binary view; and the shared weight table.
         const int inFlight = std::max(1, threadCount());

@@ -16,8 +16,8 @@ class OpenglHemicubeVisibility final : public GlHemicubeIntegrator {
             "Visibility of each hemicube texel from faces rendered with OpenGL and cached (the "
             "camera frame, the top face and the upper halves of the sides; seed B.3).",
             GlHemicubeIntegrator::commonParams(/*fast=*/false),
-            {"visibility", "gl"},
-            {{PluginCategory::Camera, "hemicube-local",
+            {Capability::Visibility, Capability::Gl},
+            {{PluginCategory::Camera, Capability::HemicubeLocal,
               "use Camera \"hemicube_camera\" (or the _global integrator with "
               "hemicube_camera_global)"}}};
         return kInfo;

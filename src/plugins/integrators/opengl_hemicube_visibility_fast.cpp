@@ -16,11 +16,11 @@ class OpenglHemicubeVisibilityFast final : public GlHemicubeIntegrator {
             "Renders hemicube faces with OpenGL and writes each frame's vismap itself (the camera "
             "frame, the top face and the upper halves of the sides; seed B.3).",
             GlHemicubeIntegrator::commonParams(/*fast=*/true),
-            {"visibility", "gl"},
-            {{PluginCategory::Camera, "hemicube-local",
+            {Capability::Visibility, Capability::Gl},
+            {{PluginCategory::Camera, Capability::HemicubeLocal,
               "use Camera \"hemicube_camera\" (or the _global integrator with "
               "hemicube_camera_global)"},
-             {PluginCategory::Film, "no-output",
+             {PluginCategory::Film, Capability::NoOutput,
               "use Film \"film_noop\": this integrator writes the vismaps itself"}}};
         return kInfo;
     }

@@ -16,10 +16,10 @@ class OpenglHemicubeVisibilityFastGlobal final : public GlHemicubeIntegrator {
             "Renders hemicube faces with OpenGL and writes each frame's vismap itself (world axes, "
             "all six faces; seed B.3).",
             GlHemicubeIntegrator::commonParams(/*fast=*/true),
-            {"visibility", "gl"},
-            {{PluginCategory::Camera, "hemicube-global",
+            {Capability::Visibility, Capability::Gl},
+            {{PluginCategory::Camera, Capability::HemicubeGlobal,
               "use Camera \"hemicube_camera_global\" (or the integrator without _global)"},
-             {PluginCategory::Film, "no-output",
+             {PluginCategory::Film, Capability::NoOutput,
               "use Film \"film_noop\": this integrator writes the vismaps itself"}}};
         return kInfo;
     }

@@ -15,8 +15,8 @@ class OpenglHemicubeVisibilityGlobal final : public GlHemicubeIntegrator {
             "Visibility of each hemicube texel from faces rendered with OpenGL and cached (world "
             "axes, all six faces; seed B.3).",
             GlHemicubeIntegrator::commonParams(/*fast=*/false),
-            {"visibility", "gl"},
-            {{PluginCategory::Camera, "hemicube-global",
+            {Capability::Visibility, Capability::Gl},
+            {{PluginCategory::Camera, Capability::HemicubeGlobal,
               "use Camera \"hemicube_camera_global\" (or the integrator without _global)"}}};
         return kInfo;
     }

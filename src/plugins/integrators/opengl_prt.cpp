@@ -32,7 +32,7 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
                               "Diffuse precomputed radiance transfer per vertex, relit by the "
                               "scene's environment and rasterized by OpenGL (EGL or OSMesa).",
                               params,
-                              {"shading", "prt", "opengl"},
+                              {Capability::Shading, Capability::Prt, Capability::Opengl},
                               {shadingRayQueries()}};
         }();
         return kInfo;

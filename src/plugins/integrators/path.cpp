@@ -21,7 +21,7 @@ class PathIntegrator final : public ShadingIntegrator {
              {"string", "lightsampler", "",
               "pbrt-v4 light sampler; one light is chosen uniformly (ignored)"},
              {"bool", "regularize", "", "pbrt-v4; not simulated (ignored)"}},
-            {"shading"},
+            {Capability::Shading},
             {shadingRayQueries()}};
         return kInfo;
     }

@@ -21,8 +21,8 @@ class VisibilityIntegrator final : public SurfaceIntegrator {
             {{"float", "maxdistance", "1e30",
               "occluders farther than this along the ray are ignored (ambient occlusion "
               "radius)"}},
-            {"visibility"},
-            {{PluginCategory::Accelerator, "ray-queries",
+            {Capability::Visibility},
+            {{PluginCategory::Accelerator, Capability::RayQueries,
               "use Accelerator \"embree\" or \"objectlist\""}}};
         return kInfo;
     }

@@ -16,7 +16,7 @@ class WhittedIntegrator final : public ShadingIntegrator {
             "refraction up to maxdepth.",
             {{"integer", "maxdepth", "5",
               "specular bounces follow while depth + 1 < maxdepth (pbrt)"}},
-            {"shading"},
+            {Capability::Shading},
             {shadingRayQueries()}};
         return kInfo;
     }

@@ -22,10 +22,10 @@ class HemicubeSampler final : public Sampler {
             {{"integer", "xresolution", "0",
               "samples per face side (0 = the film's face resolution; 1 = one sample per face)"},
              {"integer", "yresolution", "0", "must equal xresolution (faces are square)"}},
-            {"hemicube-faces"},
-            {{PluginCategory::Camera, "hemicube-rays",
+            {Capability::HemicubeFaces},
+            {{PluginCategory::Camera, Capability::HemicubeRays,
               "use Camera \"hemicube_camera\" or \"hemicube_camera_global\""},
-             {PluginCategory::Film, "cube-faces",
+             {PluginCategory::Film, Capability::CubeFaces,
               "use Film \"hemicube_vismap\" (or \"film_noop\" with an integrator that writes "
               "its own files)"}}};
         return kInfo;
@@ -51,7 +51,7 @@ class HemicubeSampler final : public Sampler {
                                            std::to_string(filmResolution) +
                                            " texels per side; use at least " +
                                            std::to_string(filmResolution));
-        bool local = !context.partnerProvides(PluginCategory::Camera, "hemicube-global");
+        bool local = !context.partnerProvides(PluginCategory::Camera, Capability::HemicubeGlobal);
         return std::make_unique<HemicubeSampler>(n, local);
     }
 

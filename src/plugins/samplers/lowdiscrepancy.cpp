@@ -66,7 +66,7 @@ class LowDiscrepancySampler final : public Sampler {
              {"bool", "samplepixelcenter", "false",
               "pbrt-v3 halton: put every sample at its pixel's centre (lens, time and the "
               "further dimensions still vary)"}},
-            {"pixel-samples", "low-discrepancy"},
+            {Capability::PixelSamples, Capability::LowDiscrepancy},
             {},
             detailsFor(PBRT_LD_SAMPLER_NAME)};
         return kInfo;

@@ -14,7 +14,7 @@ class RandomSampler final : public Sampler {
             "Independent uniform random samples in each pixel (also stands in for pbrt's "
             "independent and adaptive samplers).",
             {{"integer", "pixelsamples", "4", "samples per pixel"}},
-            {"pixel-samples"},
+            {Capability::PixelSamples},
             {}};
         return kInfo;
     }

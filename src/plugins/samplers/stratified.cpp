@@ -18,7 +18,7 @@ class StratifiedSampler final : public Sampler {
              {"integer", "pixelsamples", "",
               "ignored (pbrt-v3/v4 spelling); use xsamples and "
               "ysamples"}},
-            {"pixel-samples"},
+            {Capability::PixelSamples},
             {}};
         return kInfo;
     }

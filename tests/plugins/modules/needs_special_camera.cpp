@@ -12,7 +12,7 @@ class NeedsSpecialCamera final : public Camera {
             "Test camera that needs a sampler providing 'test-special'.",
             {},
             {},
-            {{PluginCategory::Sampler, "test-special", "use Sampler \"test_special\""}}};
+            {{PluginCategory::Sampler, Capability::TestSpecial, "use Sampler \"test_special\""}}};
         return kInfo;
     }
     static std::unique_ptr<NeedsSpecialCamera> create(const PluginParams&, const CreateContext&) {

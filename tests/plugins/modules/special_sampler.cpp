@@ -10,7 +10,7 @@ class SpecialSampler final : public Sampler {
                                       "test_special",
                                       "Test sampler providing 'test-special'.",
                                       {{"integer", "answer", "42", "a parameter to check"}},
-                                      {"test-special"},
+                                      {Capability::TestSpecial},
                                       {}};
         return kInfo;
     }
