@@ -127,15 +127,16 @@ class BackEnds(unittest.TestCase):
             self.assertEqual([f for f in os.listdir(tmp) if f.endswith(".dat")], [])
 
     def test_bad_backend_and_wrong_pairings(self):
-        base = ('Sampler "hemicube_sampler"\nCamera "hemicube_camera"\n'
-                'WorldBegin\nShape "sphere"\nWorldEnd\n')
+        base = 'Sampler "hemicube_sampler"\nWorldBegin\nShape "sphere"\nWorldEnd\n'
+        local = 'Camera "hemicube_camera"\n'
         cases = [
-            ('Film "hemicube_vismap"\nSurfaceIntegrator "opengl_hemicube_visibility" '
+            (local + 'Film "hemicube_vismap"\nSurfaceIntegrator "opengl_hemicube_visibility" '
              '"string glbackend" "vulkan"\n', "'string glbackend' must be"),
-            ('Film "hemicube_vismap"\nSurfaceIntegrator "opengl_hemicube_visibility_fast"\n',
-             'use Film "film_noop"'),
-            ('Film "hemicube_vismap"\nSurfaceIntegrator "opengl_hemicube_visibility_global"\n',
-             'use Camera "hemicube_camera_global"'),
+            (local + 'Film "hemicube_vismap"\n'
+             'SurfaceIntegrator "opengl_hemicube_visibility_fast"\n', 'use Film "film_noop"'),
+            ('Camera "hemisphere_camera"\nFilm "vismap"\n'
+             'SurfaceIntegrator "opengl_hemicube_visibility"\n',
+             'use Camera "hemicube_camera" (a local hemicube) or "hemicube_camera_global"'),
         ]
         with tempfile.TemporaryDirectory() as tmp:
             for text, words in cases:
@@ -146,6 +147,50 @@ class BackEnds(unittest.TestCase):
                     r = run([PBRT, "--check", path], cwd=tmp)
                     self.assertEqual(r.returncode, 1, r.stderr)
                     self.assertIn(words, r.stderr)
+
+    def test_the_frame_follows_the_camera_whatever_the_name(self):
+        """The four seed names are one integrator: with a global camera the plain name renders
+        the cube maps the _global name renders, and the _global name with a local camera the
+        local hemicubes, byte for byte; a warning says that the camera chose."""
+        terrain = os.path.join(SCENES, "geometry", "terrain.pbrt")
+
+        def render(tmp, name, integrator, camera, fast):
+            out = os.path.join(tmp, name)
+            os.mkdir(out)
+            film = ('Film "film_noop"\nSampler "hemicube_sampler" "integer xresolution" 1 '
+                    '"integer yresolution" 1\n' if fast else
+                    'Film "hemicube_vismap" "string filename" "m.vismap" '
+                    '"integer xresolution" 16 "integer yresolution" 16\n'
+                    'Sampler "hemicube_sampler"\n')
+            params = ' "string filename" "m.vismap" "integer xresolution" 16 ' \
+                     '"integer yresolution" 16' if fast else ''
+            with open(os.path.join(out, "s.pbrt"), "w") as f:
+                f.write(film + 'Camera "%s"\nSurfaceIntegrator "%s"%s\n'
+                        'Renderer "sequence_renderer" "integer meshshape" 0 '
+                        '"string orientation" "file" "integer frames" [ 0 6 ]\n'
+                        'WorldBegin\nInclude "%s"\nWorldEnd\n'
+                        % (camera, integrator, params, terrain))
+            r = run([PBRT, "--quiet", "s.pbrt"], cwd=out)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            maps = {}
+            for f in sorted(os.listdir(out)):
+                if f.endswith(".vismap"):
+                    with open(os.path.join(out, f), "rb") as data:
+                        maps[f] = data.read()
+            self.assertEqual(len(maps), 6)
+            return maps, r.stderr
+
+        with tempfile.TemporaryDirectory() as tmp:
+            for fast in (False, True):
+                base = "opengl_hemicube_visibility" + ("_fast" if fast else "")
+                for camera, named, other in [("hemicube_camera_global", base + "_global", base),
+                                             ("hemicube_camera", base, base + "_global")]:
+                    with self.subTest(camera=camera, name=other):
+                        want, quiet = render(tmp, "a-%s-%s" % (fast, camera), named, camera, fast)
+                        got, said = render(tmp, "b-%s-%s" % (fast, camera), other, camera, fast)
+                        self.assertEqual(got, want)
+                        self.assertNotIn("the frame follows the camera", quiet)
+                        self.assertIn("the frame follows the camera", said)
 
 
 if __name__ == "__main__":

@@ -31,11 +31,22 @@ std::vector<ParamSpec> GlHemicubeIntegrator::commonParams(bool fast) {
 
 GlHemicubeIntegrator::Settings GlHemicubeIntegrator::readSettings(const PluginParams& params,
                                                                   const CreateContext& context,
-                                                                  bool global, bool fast) {
+                                                                  bool nameSaysGlobal, bool fast) {
     Settings s;
-    s.global = global;
+    // The frame follows the camera, whichever of the seed's names was given; a name that says
+    // otherwise is told so rather than silently obeyed or refused.
+    s.global = context.partnerProvides(PluginCategory::Camera, Capability::HemicubeGlobal);
     s.fast = fast;
     s.location = params.directiveLocation();
+    if (s.global != nameSaysGlobal)
+        context.diagnostics.warning(
+            s.location,
+            "surface integrator '" + params.info().name + "' with a " +
+                (s.global ? "global camera renders cube maps in world axes"
+                          : "local camera renders local hemicubes") +
+                ": the frame follows the camera (name '" +
+                (fast ? "opengl_hemicube_visibility_fast" : "opengl_hemicube_visibility") +
+                (s.global ? "_global" : "") + "' to say so)");
     std::string backend = params.getString(kGlBackendParam);
     std::optional<GlBackend> parsed = parseGlBackend(backend);
     if (!parsed)

@@ -36,9 +36,10 @@ class GlHemicubeIntegrator : public SurfaceIntegrator {
     // The parameter table rows shared by the four plugins.
     static std::vector<ParamSpec> commonParams(bool fast);
     // Reads the common parameters; `context.film` gives the face resolution of the non-fast
-    // variants.
+    // variants. Local or global follows the camera; `nameSaysGlobal` (the _global names) only
+    // decides whether a warning says that the camera, not the name, chose.
     static Settings readSettings(const PluginParams& params, const CreateContext& context,
-                                 bool global, bool fast);
+                                 bool nameSaysGlobal, bool fast);
 
     explicit GlHemicubeIntegrator(Settings settings) : settings_(std::move(settings)) {}
     ~GlHemicubeIntegrator() override;

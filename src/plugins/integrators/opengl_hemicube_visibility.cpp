@@ -13,20 +13,21 @@ class OpenglHemicubeVisibility final : public GlHemicubeIntegrator {
         static const PluginInfo kInfo{
             PluginCategory::Integrator,
             "opengl_hemicube_visibility",
-            "Visibility of each hemicube texel from faces rendered with OpenGL and cached (the "
-            "camera frame, the top face and the upper halves of the sides; seed B.3).",
+            "Visibility of each hemicube texel from faces rendered with OpenGL and cached; the "
+            "frame follows the camera (a local hemicube, or a cube map with "
+            "hemicube_camera_global).",
             GlHemicubeIntegrator::commonParams(/*fast=*/false),
             {Capability::Visibility, Capability::Gl},
-            {{PluginCategory::Camera, Capability::HemicubeLocal,
-              "use Camera \"hemicube_camera\" (or the _global integrator with "
-              "hemicube_camera_global)"}}};
+            {{PluginCategory::Camera, Capability::HemicubeRays,
+              "use Camera \"hemicube_camera\" (a local hemicube) or "
+              "\"hemicube_camera_global\" (a cube map): the frame follows the camera"}}};
         return kInfo;
     }
 
     static std::unique_ptr<OpenglHemicubeVisibility> create(const PluginParams& params,
                                                             const CreateContext& context) {
         return std::make_unique<OpenglHemicubeVisibility>(
-            readSettings(params, context, /*global=*/false, /*fast=*/false));
+            readSettings(params, context, /*nameSaysGlobal=*/false, /*fast=*/false));
     }
 
     using GlHemicubeIntegrator::GlHemicubeIntegrator;

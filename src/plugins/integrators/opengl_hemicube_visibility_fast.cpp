@@ -13,13 +13,13 @@ class OpenglHemicubeVisibilityFast final : public GlHemicubeIntegrator {
         static const PluginInfo kInfo{
             PluginCategory::Integrator,
             "opengl_hemicube_visibility_fast",
-            "Renders hemicube faces with OpenGL and writes each frame's vismap itself (the camera "
-            "frame, the top face and the upper halves of the sides; seed B.3).",
+            "Renders hemicube faces with OpenGL and writes each frame's vismap itself; the frame "
+            "follows the camera (a local hemicube, or a cube map with hemicube_camera_global).",
             GlHemicubeIntegrator::commonParams(/*fast=*/true),
             {Capability::Visibility, Capability::Gl},
-            {{PluginCategory::Camera, Capability::HemicubeLocal,
-              "use Camera \"hemicube_camera\" (or the _global integrator with "
-              "hemicube_camera_global)"},
+            {{PluginCategory::Camera, Capability::HemicubeRays,
+              "use Camera \"hemicube_camera\" (a local hemicube) or "
+              "\"hemicube_camera_global\" (a cube map): the frame follows the camera"},
              {PluginCategory::Film, Capability::NoOutput,
               "use Film \"film_noop\": this integrator writes the vismaps itself"}}};
         return kInfo;
@@ -28,7 +28,7 @@ class OpenglHemicubeVisibilityFast final : public GlHemicubeIntegrator {
     static std::unique_ptr<OpenglHemicubeVisibilityFast> create(const PluginParams& params,
                                                                 const CreateContext& context) {
         return std::make_unique<OpenglHemicubeVisibilityFast>(
-            readSettings(params, context, /*global=*/false, /*fast=*/true));
+            readSettings(params, context, /*nameSaysGlobal=*/false, /*fast=*/true));
     }
 
     using GlHemicubeIntegrator::GlHemicubeIntegrator;

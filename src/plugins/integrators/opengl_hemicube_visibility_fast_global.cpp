@@ -13,12 +13,13 @@ class OpenglHemicubeVisibilityFastGlobal final : public GlHemicubeIntegrator {
         static const PluginInfo kInfo{
             PluginCategory::Integrator,
             "opengl_hemicube_visibility_fast_global",
-            "Renders hemicube faces with OpenGL and writes each frame's vismap itself (world axes, "
-            "all six faces; seed B.3).",
+            "The same as opengl_hemicube_visibility_fast (the name for a cube map in world axes "
+            "with hemicube_camera_global); the frame follows the camera.",
             GlHemicubeIntegrator::commonParams(/*fast=*/true),
             {Capability::Visibility, Capability::Gl},
-            {{PluginCategory::Camera, Capability::HemicubeGlobal,
-              "use Camera \"hemicube_camera_global\" (or the integrator without _global)"},
+            {{PluginCategory::Camera, Capability::HemicubeRays,
+              "use Camera \"hemicube_camera\" (a local hemicube) or "
+              "\"hemicube_camera_global\" (a cube map): the frame follows the camera"},
              {PluginCategory::Film, Capability::NoOutput,
               "use Film \"film_noop\": this integrator writes the vismaps itself"}}};
         return kInfo;
@@ -27,7 +28,7 @@ class OpenglHemicubeVisibilityFastGlobal final : public GlHemicubeIntegrator {
     static std::unique_ptr<OpenglHemicubeVisibilityFastGlobal> create(
         const PluginParams& params, const CreateContext& context) {
         return std::make_unique<OpenglHemicubeVisibilityFastGlobal>(
-            readSettings(params, context, /*global=*/true, /*fast=*/true));
+            readSettings(params, context, /*nameSaysGlobal=*/true, /*fast=*/true));
     }
 
     using GlHemicubeIntegrator::GlHemicubeIntegrator;

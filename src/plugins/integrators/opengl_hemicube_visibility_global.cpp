@@ -12,19 +12,20 @@ class OpenglHemicubeVisibilityGlobal final : public GlHemicubeIntegrator {
         static const PluginInfo kInfo{
             PluginCategory::Integrator,
             "opengl_hemicube_visibility_global",
-            "Visibility of each hemicube texel from faces rendered with OpenGL and cached (world "
-            "axes, all six faces; seed B.3).",
+            "The same as opengl_hemicube_visibility (the name for a cube map in world axes with "
+            "hemicube_camera_global); the frame follows the camera.",
             GlHemicubeIntegrator::commonParams(/*fast=*/false),
             {Capability::Visibility, Capability::Gl},
-            {{PluginCategory::Camera, Capability::HemicubeGlobal,
-              "use Camera \"hemicube_camera_global\" (or the integrator without _global)"}}};
+            {{PluginCategory::Camera, Capability::HemicubeRays,
+              "use Camera \"hemicube_camera\" (a local hemicube) or "
+              "\"hemicube_camera_global\" (a cube map): the frame follows the camera"}}};
         return kInfo;
     }
 
     static std::unique_ptr<OpenglHemicubeVisibilityGlobal> create(const PluginParams& params,
                                                                   const CreateContext& context) {
         return std::make_unique<OpenglHemicubeVisibilityGlobal>(
-            readSettings(params, context, /*global=*/true, /*fast=*/false));
+            readSettings(params, context, /*nameSaysGlobal=*/true, /*fast=*/false));
     }
 
     using GlHemicubeIntegrator::GlHemicubeIntegrator;
