@@ -260,6 +260,18 @@ std::string imageExtensionProblem(const std::string& path) {
            "; images are written as OpenEXR (.exr) or PNG (.png), chosen by the extension";
 }
 
+std::string vismapExtensionProblem(const std::string& path) {
+    static const char* const kImages[] = {"exr", "png", "jpg", "jpeg", "tga", "tif", "tiff",
+                                          "bmp", "hdr", "pfm", "ppm",  "pgm", "gif", "webp"};
+    const std::string ext = lowerExtension(path);
+    for (const char* image : kImages)
+        if (ext == image)
+            return "it ends in '." + ext +
+                   "', an image format, but this plugin writes vismaps (docs/formats.md); name "
+                   "the file .vismap (or the seed's .dat), or use Film \"image\" for a picture";
+    return "";
+}
+
 namespace {
 // The sRGB decoding, the inverse of toSRGB8's encoding.
 float fromSRGB8(uint8_t byte) {

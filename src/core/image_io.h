@@ -36,6 +36,9 @@ void writeImage(const std::string& path, const RGBImage& image);
 // "" when writeImage writes path's extension, else why not ("it ends in '.jpg'; images are
 // written as OpenEXR (.exr) or PNG (.png), chosen by the extension").
 std::string imageExtensionProblem(const std::string& path);
+// "" unless path ends in an image format's extension (.exr, .png, .jpg, ...), which a vismap
+// written there would misname: why not, for the plugins that write vismaps.
+std::string vismapExtensionProblem(const std::string& path);
 
 // Checked before rendering, so a long render does not fail at its end: "" when a file can be
 // created at path (its directory exists, is a directory and is writable, and path is not a

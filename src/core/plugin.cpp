@@ -136,6 +136,13 @@ std::string PluginParams::getOutputPath(std::string_view name) const {
     return path;
 }
 
+std::string PluginParams::getVismapOutputPath(std::string_view name) const {
+    const std::string path = getOutputPath(name);
+    const std::string problem = vismapExtensionProblem(path);
+    if (!problem.empty()) fail(name, "cannot write '" + path + "': " + problem);
+    return path;
+}
+
 std::vector<int> PluginParams::getInts(std::string_view name) const {
     const ParamSpec& s = spec(name);
     if (set_.has(name)) return set_.getInts(name);

@@ -99,6 +99,9 @@ class PluginParams {
     // that can be created (its directory exists and is writable), else a scene error at the
     // parameter, so that a long run, and --check, find out before the first frame.
     std::string getOutputPath(std::string_view name) const;
+    // getOutputPath for a vismap (or the base name of a sequence's vismaps): also refused when
+    // it ends in an image format's extension, which would misname the file.
+    std::string getVismapOutputPath(std::string_view name) const;
     bool has(std::string_view name) const;  // written in the scene (not defaulted)
 
     // Where the parameter was written, or the directive if it was not.

@@ -281,6 +281,26 @@ class FrameRanges(unittest.TestCase):
                                                r"'missing/f\.vismap': " % name)
             self.assertEqual(sorted(os.listdir(tmp)), ["exact.pbrt", "film.pbrt", "gl.pbrt"])
 
+    def test_vismaps_are_not_written_under_an_image_extension(self):
+        """--outfile k.jpg (or a filename) for a plugin that writes vismaps is refused, with
+        the location, before rendering; .vismap and the seed's .dat are written."""
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "s.pbrt"), "w") as f:
+                f.write(FOUR_FRAMES % "")
+            r = run([PBRT, "--quiet", "--outfile", "k.jpg", "s.pbrt"], tmp)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn("command line:1:", r.stderr)
+            self.assertIn("cannot write 'k.jpg': it ends in '.jpg', an image format", r.stderr)
+            with open(os.path.join(tmp, "t.pbrt"), "w") as f:
+                f.write((FOUR_FRAMES % "").replace('"f.vismap"', '"f.exr"'))
+            r = run([PBRT, "--quiet", "--check", "t.pbrt"], tmp)
+            self.assertEqual(r.returncode, 1, r.stderr)
+            self.assertRegex(r.stderr, r"t\.pbrt:1:\d+: error: cannot write 'f\.exr'")
+            self.assertEqual(sorted(os.listdir(tmp)), ["s.pbrt", "t.pbrt"])
+            r = run([PBRT, "--quiet", "--outfile", "k.dat", "--frames", "0:1", "s.pbrt"], tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("k.0.dat", os.listdir(tmp))
+
     def test_film_noop_with_an_integrator_that_writes_nothing_warns(self):
         with tempfile.TemporaryDirectory() as tmp:
             with open(os.path.join(tmp, "s.pbrt"), "w") as f:

@@ -37,7 +37,7 @@ class HemicubeVismapFilm final : public Film {
                                            std::to_string(ny) + ") must be equal");
         std::string problem = validateHemicubeResolution(nx);
         if (!problem.empty()) params.fail("xresolution", "hemicube_vismap: " + problem);
-        std::string filename = params.getOutputPath("filename");
+        std::string filename = params.getVismapOutputPath("filename");
         bool global = context.partnerProvides(PluginCategory::Camera, Capability::HemicubeGlobal);
         const VismapFrameType type = global ? VismapFrameType::Global : VismapFrameType::Local;
         // Refused before anything is allocated when one frame would not fit in memory: each

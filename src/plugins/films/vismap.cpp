@@ -35,7 +35,7 @@ class VismapFilm final : public Film {
                 params.fail(name, std::string("'integer ") + name +
                                       "' must be between 1 and 16384, got " + std::to_string(v));
         }
-        std::string filename = params.getOutputPath("filename");
+        std::string filename = params.getVismapOutputPath("filename");
         // 8 bytes a pixel to accumulate, 1 in the map: refused before allocating if a frame
         // would not fit in memory.
         std::string problem =

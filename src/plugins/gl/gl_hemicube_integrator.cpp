@@ -76,7 +76,7 @@ GlHemicubeIntegrator::Settings GlHemicubeIntegrator::readSettings(const PluginPa
                         "hemicube faces are square: 'integer xresolution' and "
                         "'integer yresolution' must be equal");
         s.resolution = nx;
-        s.filename = params.getOutputPath("filename");
+        s.filename = params.getVismapOutputPath("filename");
     } else {
         s.resolution = context.film.xResolution;
         if (s.resolution <= 0)

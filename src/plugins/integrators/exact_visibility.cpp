@@ -83,7 +83,7 @@ class ExactVisibility final : public SurfaceIntegrator {
                 std::to_string(inFlight) + " frame(s) in flight",
             hemicubeWeightsBytes(nx) + perFrame * static_cast<uint64_t>(inFlight));
         if (!memory.empty()) params.fail("xresolution", memory);
-        s.filename = params.getOutputPath("filename");
+        s.filename = params.getVismapOutputPath("filename");
         const int segments = params.getInt("quadricsegments");
         if (segments < 8 || segments > (1 << 20))
             params.fail("quadricsegments",
