@@ -38,7 +38,9 @@ class StillRenderer final : public Renderer {
         if (!(r->normalOffset_ >= 0) || !std::isfinite(r->normalOffset_))
             params.fail("normaloffset", "'float normaloffset' must be finite and >= 0");
         r->offsetAxis_ = surfaceOffsetAxis(context);
-        r->location_ = params.directiveLocation();
+        // Where the camera was placed, for the warning about it (a scene names no Renderer).
+        r->location_ = params.directiveLocation().valid() ? params.directiveLocation()
+                                                          : context.scene.camera.location;
         return r;
     }
 

@@ -191,6 +191,22 @@ class Manifests(unittest.TestCase):
             self.assertGreater(frames, 0.5 * shard)
             self.assertLessEqual(frames, 1.01 * shard + 0.01)
 
+    def test_lookat_along_the_floor_warns_at_the_camera(self):
+        """A LookAt eye on the floor looking across it cannot be lifted off by a move along
+        the view: a warning, at the Camera directive (the scene names no Renderer)."""
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "s.pbrt"), "w") as f:
+                f.write('LookAt 0 0 0  1 0 0  0 0 1\nCamera "hemicube_camera"\n'
+                        'Film "hemicube_vismap" "string filename" "m.vismap" '
+                        '"integer xresolution" 8 "integer yresolution" 8\n'
+                        'Sampler "hemicube_sampler"\nWorldBegin\n'
+                        'Shape "trianglemesh" "integer indices" [ 0 1 2  0 2 3 ] '
+                        '"point P" [ -1 -1 0  1 -1 0  1 1 0  -1 1 0 ]\nWorldEnd\n')
+            r = run([PBRT, "--quiet", "s.pbrt"], tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertRegex(r.stderr, r"s\.pbrt:2:1: warning: still_renderer: the camera lies "
+                                       r"on a surface that its axis runs along")
+
 
 FOUR_FRAMES = """Film "hemicube_vismap" "string filename" "f.vismap"
     "integer xresolution" 8 "integer yresolution" 8

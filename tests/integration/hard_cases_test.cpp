@@ -38,11 +38,11 @@
 #include "core/loader.h"
 #include "core/memory.h"
 #include "core/parser.h"
-#include "support/references.h"
 #include "core/render_job.h"
 #include "core/vertex_frames.h"
 #include "core/vismap.h"
 #include "core/vismap_stats.h"
+#include "support/references.h"
 
 namespace pbrt {
 namespace {
