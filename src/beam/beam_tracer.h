@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "core/triangle_bvh.h"
 #include "core/hemicube.h"
 #include "core/mesh.h"
+#include "core/triangle_bvh.h"
 
 namespace pbrt::beam {
 

@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "core/plugin.h"
+
 namespace pbrt {
 
 double surfaceOffsetDistance(const Geometry& geometry, double normalOffset) {
@@ -74,9 +76,9 @@ namespace {
 // The closest point of a quadric's full surface (a whole sphere, a whole annulus) to the
 // object-space point q, or false when that point lies outside the quadric's z or phi range.
 bool closestOnQuadric(const Quadric& quadric, const Vec3& q, Vec3* closest) {
-    const double phi =
-        std::atan2(q.y, q.x) < 0 ? std::atan2(q.y, q.x) + 2 * M_PI : std::atan2(q.y, q.x);
-    const bool phiInRange = q.x == 0 && q.y == 0 ? true : phi <= quadric.phiMax;
+    const double angle = std::atan2(q.y, q.x);
+    const double phi = angle < 0 ? angle + 2 * M_PI : angle;
+    const bool phiInRange = (q.x == 0 && q.y == 0) || phi <= quadric.phiMax;
     if (quadric.kind == Quadric::Kind::Sphere) {
         const double length = glm::length(q);
         *closest = length > 0 ? q * (quadric.radius / length) : Vec3(0, 0, quadric.radius);

@@ -18,10 +18,11 @@
 #include <vector>
 
 #include "core/mesh.h"
-#include "core/plugin.h"
 #include "core/triangle_bvh.h"
 
 namespace pbrt {
+
+struct CreateContext;
 
 // 2^-20: the sequence and still renderers' default "normaloffset".
 constexpr double kDefaultNormalOffset = 9.5367431640625e-07;

@@ -74,10 +74,10 @@ class SequenceRenderer final : public Renderer {
                         "\"flip\", not \"" +
                             orientation + "\"");
         // The hemisphere cameras look around their +y (up) axis, the hemicube cameras around
-        // +z (view): a mesh frame points whichever the camera uses at the normal.
-        r->frameOptions_.normalIsUp =
-            context.partnerProvides(PluginCategory::Camera, Capability::AxisUp);
+        // +z (view): a mesh frame points whichever the camera uses at the normal, and a frame
+        // on a surface is moved along the same axis.
         r->offsetAxis_ = surfaceOffsetAxis(context);
+        r->frameOptions_.normalIsUp = r->offsetAxis_ == 1;
         if (!(r->frameOptions_.normalOffset >= 0) || !std::isfinite(r->frameOptions_.normalOffset))
             params.fail("normaloffset", "'float normaloffset' must be finite and >= 0");
         std::vector<glm::dvec3> positions = params.getPoint3s("positions");

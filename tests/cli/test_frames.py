@@ -8,6 +8,7 @@ Run by ctest with PBRT, PBRT_VISMAP, PBRT_SOURCE_DIR and PBRT_SHARED_SCENES_DIR 
 import glob
 import json
 import os
+import re
 import struct
 import subprocess
 import tempfile
@@ -133,6 +134,16 @@ class FramesOnSurfaces(unittest.TestCase):
         # Without the rule the frames sit on the surface and Embree sees its own triangles
         # (0.233 measured: Python's rounding puts some eyes a hair off their vertex).
         self.assertLess(means["embree, rule off"], 0.5)
+        # The figures docs/accuracy.md quotes are these, to their printed digits.
+        with open(os.path.join(SOURCE, "docs", "accuracy.md")) as f:
+            doc = " ".join(f.read().split())
+        match = re.search(r"the mean cosine-weighted visible fraction is ([0-9.]+) on Embree "
+                          r"and on GL, where with the rule off \(`normaloffset 0`\) Embree gives "
+                          r"([0-9.]+)", doc)
+        self.assertIsNotNone(match, "docs/accuracy.md no longer states the bunny figures")
+        self.assertLess(abs(float(match.group(1)) - means["embree"]), 5e-5, "docs are stale")
+        self.assertLess(abs(float(match.group(2)) - means["embree, rule off"]), 5e-4,
+                        "docs are stale")
 
     def test_hemisphere_camera_frames_move_along_their_up(self):
         """hemisphere_camera looks around its up: a frame on the floor with up +y moves along

@@ -17,9 +17,9 @@
 #include <gtest/gtest.h>
 
 #include "core/hemicube.h"
-#include "support/references.h"
 #include "core/vismap.h"
 #include "core/vismap_stats.h"
+#include "support/references.h"
 
 namespace pbrt::testing {
 

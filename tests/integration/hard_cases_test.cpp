@@ -1768,6 +1768,14 @@ TEST_P(HardCaseOnSurface, CreaseAndCornerPlacedByHand) {
                 const VisibleFractions exact = recordedOrSummedFractions(maps[0]);
                 EXPECT_NEAR(exact.cosineWeighted, c.expected.cosineWeighted, 1e-5);
                 EXPECT_NEAR(exact.visible, c.expected.unweighted, 1e-5);
+                // docs/accuracy.md: the bias is about half the offset (2^-8 here, 2^-20 of the
+                // extent) over the walls' extent: positive and at most offset / L.
+                const double bound = std::ldexp(1.0, -8) / L;
+                for (double bias : {exact.cosineWeighted - c.expected.cosineWeighted,
+                                    exact.visible - c.expected.unweighted}) {
+                    EXPECT_GT(bias, 0.0);
+                    EXPECT_LE(bias, bound);
+                }
                 report(backend(), c.name + (still ? " LookAt" : " positions") +
                                       ": the offset's bias on the exact fractions: cosine " +
                                       shortNum(exact.cosineWeighted - c.expected.cosineWeighted) +

@@ -41,11 +41,11 @@
 #include "core/loader.h"
 #include "core/parallel.h"
 #include "core/parser.h"
-#include "support/references.h"
 #include "core/render_job.h"
 #include "core/stats.h"
 #include "core/vismap.h"
 #include "core/vismap_stats.h"
+#include "support/references.h"
 
 namespace pbrt {
 namespace {
