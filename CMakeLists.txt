@@ -15,7 +15,7 @@ endif()
 include(GNUInstallDirs)
 
 # The plugin ABI: bump when an interface in src/core/plugin.h changes incompatibly.
-set(PBRT_PLUGIN_ABI 4)
+set(PBRT_PLUGIN_ABI 5)
 set(PBRT_PLUGIN_SUBDIR "pbrt/plugins")
 
 # Build tree mirrors the install tree (bin/, lib/, lib/pbrt/plugins/) so that pbrt finds its

@@ -119,9 +119,10 @@ const pbrt::PluginInfo* tableOf(pbrt::PluginRegistry& registry, pbrt::PluginCate
 }
 
 // What --outfile and --resolution set: the film's parameters, or, where the film writes nothing
-// ("no-output": film_noop), those of the surface integrator that writes the files itself from
-// its own (the whole-face integrators). Given to a film that writes nothing they would be
-// silently ignored, so where no integrator takes them either, the run stops.
+// of its own ("no-output": film_noop), those of the surface integrator whose settings then name
+// the files ("output-settings": the seed's fast integrators). Given to a film that writes
+// nothing they would be silently ignored, so where no integrator takes them either, the run
+// stops.
 pbrt::PluginSpec& outputSpec(const char* flag, std::initializer_list<const char*> names,
                              pbrt::SceneDescription& d, pbrt::PluginRegistry& registry) {
     const pbrt::PluginInfo* film = tableOf(registry, pbrt::PluginCategory::Film, d.film.name);
@@ -131,12 +132,12 @@ pbrt::PluginSpec& outputSpec(const char* flag, std::initializer_list<const char*
                                  : pbrt::defaultPluginName(pbrt::PluginCategory::Integrator);
     const pbrt::PluginInfo* integrator = tableOf(registry, pbrt::PluginCategory::Integrator, name);
     if (!integrator) return d.film;  // an unknown integrator: the loader reports it
-    bool takes = true;
+    bool takes = integrator->providesCapability(pbrt::Capability::OutputSettings);
     for (const char* n : names) takes = takes && integrator->findParam(n);
     if (takes && d.surfaceIntegrator.given()) return d.surfaceIntegrator;
     throw pbrt::UsageError(std::string(flag) + " would be ignored: film '" + film->name +
                            "' writes no file, and surface integrator '" + name +
-                           "' writes none itself; name a film that writes files (Film "
+                           "' names none itself; name a film that writes files (Film "
                            "\"hemicube_vismap\", \"vismap\" or \"image\")");
 }
 

@@ -31,6 +31,7 @@ enum class Capability : uint8_t {
     ImageOutput,   // writes an image of pixels
     VismapOutput,  // writes vismaps
     NoOutput,      // writes nothing (film_noop)
+    BeamSamples,   // takes beam samples: texel values over whole faces (FilmFrame::addBeam)
     // Surface integrators.
     Visibility,        // computes visibility (1 sky, 0 blocked)
     Gl,                // renders with OpenGL
@@ -39,6 +40,9 @@ enum class Capability : uint8_t {
     Prt,               // precomputed radiance transfer
     Opengl,            // draws its image with OpenGL
     AmbientOcclusion,  // ambient occlusion
+    WholeFaces,        // renders whole faces as beam samples: no sampler, no rays per texel
+    CoverageValues,    // its texel values are visible fractions: films write coverage maps
+    OutputSettings,    // carries the seed's filename and resolution, for use with film_noop
     // Accelerators.
     RayQueries,     // answers occlusion and closest-hit queries
     ExactQuadrics,  // intersects spheres and disks exactly

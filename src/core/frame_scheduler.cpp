@@ -29,9 +29,8 @@ std::string hostName() {
     return name;
 }
 
-// The frames whose files (the film's and the integrator's) are not all there and whole;
-// the others are counted in job.framesResumed. A frame that writes no file at all is
-// always rendered.
+// The frames whose film files are not all there and whole; the others are counted in
+// job.framesResumed. A frame that writes no file at all is always rendered.
 std::vector<FrameContext> incompleteFrames(RenderJob& job,
                                            const std::vector<FrameContext>& frames) {
     std::vector<uint8_t> complete(frames.size(), 0);
@@ -41,10 +40,6 @@ std::vector<FrameContext> incompleteFrames(RenderJob& job,
         for (const std::string& path : job.film.frameFiles(f)) {
             any = true;
             all = all && job.film.frameFileComplete(path, f);
-        }
-        for (const std::string& path : job.integrator.frameFiles(f)) {
-            any = true;
-            all = all && job.integrator.frameFileComplete(path, f);
         }
         complete[k] = any && all;
     });
@@ -81,49 +76,43 @@ void runFrames(RenderJob& job, const FrameSchedule& schedule) {
         job.options.progress && !job.options.quiet && ProgressReporter::terminalAttached());
     std::vector<std::vector<std::string>> written(frames.size());
     std::vector<double> frameSeconds(frames.size(), -1);  // -1: not rendered (stopped)
-    auto timedFrame = [&](size_t k, bool parallelBlocks) {
-        const auto t0 = std::chrono::steady_clock::now();
-        written[k] = renderFrame(job, frames[k], nullptr, parallelBlocks);
-        frameSeconds[k] = secondsSince(t0);
-    };
     // From here a Ctrl-C lets the frames in flight finish (core/interrupt.h).
     InterruptibleSection interruptible;
-    const bool parallelFrames = job.integrator.providesParallelFrames();
-    if (parallelFrames) {
+    const FrameScheduling scheduling = job.integrator.scheduling();
+    if (scheduling.parallelFrames) {
         std::atomic<int64_t> notStarted{0};
         parallelFor(static_cast<int64_t>(frames.size()), [&](int64_t k) {
             if (interruptRequested()) {
                 ++notStarted;
                 return;
             }
-            timedFrame(static_cast<size_t>(k), /*parallelBlocks=*/false);
+            const auto t0 = std::chrono::steady_clock::now();
+            written[k] = renderFrame(job, frames[k], nullptr, /*parallelBlocks=*/false);
+            frameSeconds[k] = secondsSince(t0);
             progress.update(1);
         });
         job.framesInterrupted = notStarted;
     } else {
         // In order, on this thread (GL integrators keep their context on it), in the
         // batches the integrator asks for.
-        const size_t batch = static_cast<size_t>(std::max(1, job.integrator.preferredBatchSize()));
+        const size_t batch = static_cast<size_t>(std::max(1, scheduling.batchSize));
         for (size_t start = 0; start < frames.size(); start += batch) {
             if (interruptRequested()) {
                 job.framesInterrupted = static_cast<int64_t>(frames.size() - start);
                 break;
             }
-            size_t end = std::min(frames.size(), start + batch);
-            double batchSeconds = 0;
-            if (batch > 1) {
-                const auto t0 = std::chrono::steady_clock::now();
-                job.integrator.preprocessBatch(
-                    job.scene,
-                    std::vector<FrameContext>(frames.begin() + start, frames.begin() + end));
-                batchSeconds = secondsSince(t0);
-            }
+            const size_t end = std::min(frames.size(), start + batch);
+            const auto t0 = std::chrono::steady_clock::now();
+            std::vector<std::vector<std::string>> paths = renderFrames(
+                job, std::vector<FrameContext>(frames.begin() + start, frames.begin() + end),
+                nullptr, /*parallelBlocks=*/true);
+            // The batch rendered its frames at once: each gets its share of the time.
+            const double share = secondsSince(t0) / static_cast<double>(end - start);
             for (size_t k = start; k < end; ++k) {
-                timedFrame(k, /*parallelBlocks=*/true);
-                // The batch rendered every frame of it at once: each gets its share.
-                frameSeconds[k] += batchSeconds / static_cast<double>(end - start);
-                progress.update(1);
+                written[k] = std::move(paths[k - start]);
+                frameSeconds[k] = share;
             }
+            progress.update(static_cast<int64_t>(end - start));
         }
     }
     progress.finish();
@@ -157,9 +146,7 @@ void runFrames(RenderJob& job, const FrameSchedule& schedule) {
                 mf.seconds = std::max(t, 0.0);
             }
             if (mf.status != "interrupted") {
-                std::vector<std::string> paths = job.film.frameFiles(f);
-                for (const std::string& p : job.integrator.frameFiles(f)) paths.push_back(p);
-                for (const std::string& p : paths) {
+                for (const std::string& p : job.film.frameFiles(f)) {
                     std::optional<ManifestFile> described = describeFile(p);
                     if (!described) {
                         mf.status = "failed";

@@ -1,7 +1,7 @@
 // The frame scheduler: what a sequence's renderer hands its frames to. The renderer decides
 // which frames exist and where each camera stands (sequence_renderer: one per placement or
 // mesh vertex); the scheduler owns the rest of the run:
-// this shard's part of the range (--shard), --resume (frames whose files are complete are
+// this shard's part of the range (--shard), --resume (frames whose film files are complete are
 // skipped), how frames run (in parallel, or in order in the batches the integrator asks for,
 // on one thread), progress, Ctrl-C and SIGTERM (the frames in flight finish), per-frame timing
 // and the manifest (--manifest).
@@ -34,9 +34,9 @@ struct FrameSchedule {
 // the start time. The renderer then fills frames and skippedFrames for [shardBegin, shardEnd).
 FrameSchedule scheduleFrames(const RenderJob& job, int64_t runBegin, int64_t runEnd);
 
-// Renders the schedule's frames through renderFrame (core/render_job.h): the integrator's
-// frames in parallel (each frame's blocks in order), or in order in its preferred batches with
-// preprocessBatch first (a batch's seconds are shared out over its frames' timings). Records
+// Renders the schedule's frames through renderFrames (core/render_job.h) as the integrator's
+// scheduling() declares: frames in parallel (each frame's blocks in order), or in order in
+// batches (a batch's seconds are shared out over its frames' timings). Records
 // the files written, frames resumed and frames not started after a stop in `job`, and writes
 // the manifest when job.options.manifestPath is set.
 void runFrames(RenderJob& job, const FrameSchedule& schedule);

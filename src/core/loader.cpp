@@ -1,6 +1,7 @@
 #include "core/loader.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "core/shapes.h"
 #include "core/stats.h"
@@ -82,14 +83,18 @@ const PluginSpec& specOf(const SceneDescription& d, PluginCategory category) {
 // Resolves the name, opens the module. Errors carry the directive's location. imageOutput: the
 // film makes images (not vismaps), so an integrator name pbrt knows may fall back to one that
 // shades.
+// `specOverride` stands in for the scene's directive (a film the loader makes), `defaultName`
+// for the category's default.
 ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category, PluginRegistry& registry,
-                       Diagnostics& diag, bool imageOutput = false) {
-    const PluginSpec& spec = specOf(d, category);
+                       Diagnostics& diag, bool imageOutput = false,
+                       const PluginSpec* specOverride = nullptr,
+                       const char* defaultName = nullptr) {
+    const PluginSpec& spec = specOverride ? *specOverride : specOf(d, category);
     ResolvedPlugin r;
     r.category = category;
     r.spec = spec.given() ? &spec : nullptr;
     r.writtenName = spec.name;
-    r.name = spec.given() ? spec.name : defaultPluginName(category);
+    r.name = spec.given() ? spec.name : (defaultName ? defaultName : defaultPluginName(category));
     // An image of a scene with lights and no integrator is shaded as its pbrt would: direct
     // lighting (pbrt-v2) or path tracing (v3, v4). With no light, or a vismap film, the
     // visibility integrator (this renderer's own default) is the useful result.
@@ -220,6 +225,75 @@ void warnUnusedShapeParameters(const SceneDescription& d, Diagnostics& diag) {
     }
 }
 
+// The output parameters of the seed's fast integrators (Capability::OutputSettings).
+constexpr const char* kOutputSettings[] = {"filename", "xresolution", "yresolution"};
+
+// The film that writes the frames of an integrator with its own output settings when the scene
+// names film_noop (the seed's pairing): a hemicube_vismap film with the integrator's filename
+// and resolution, written or defaulted, each at the integrator's location.
+PluginSpec outputSettingsFilm(const ResolvedPlugin& film, const ResolvedPlugin& integrator) {
+    PluginSpec spec;
+    spec.name = "hemicube_vismap";
+    spec.directive = "Film";
+    spec.location = film.spec ? film.spec->location : SourceLocation{};
+    static const ParamSet kEmpty;
+    const ParamSet& written = integrator.spec ? integrator.spec->params : kEmpty;
+    const SourceLocation at = integrator.spec ? integrator.spec->location : SourceLocation{};
+    for (const char* name : kOutputSettings) {
+        if (const Param* p = written.find(name)) {
+            spec.params.add(*p);
+            continue;
+        }
+        const ParamSpec* row = integrator.module->info->findParam(name);
+        if (!row) continue;
+        Param p;
+        p.name = name;
+        p.typeName = row->type;
+        p.location = at;
+        if (row->type == "string") {
+            p.type = ParamType::String;
+            p.strings = {row->defaultValue};
+        } else {
+            p.type = ParamType::Integer;
+            p.numbers = {std::stod(row->defaultValue)};
+        }
+        spec.params.add(p);
+    }
+    return spec;
+}
+
+// With a film that writes its own files, an integrator's output settings would be ignored:
+// refused at the parameter, naming the film's.
+void refuseIgnoredOutputSettings(const ResolvedPlugin& film, const ResolvedPlugin& integrator) {
+    if (!integrator.spec) return;
+    for (const char* name : kOutputSettings) {
+        const Param* p = integrator.spec->params.find(name);
+        if (!p) continue;
+        throwSceneError(p->location,
+                        "surface integrator '" + integrator.name + "': '" + p->declaration() +
+                            "' names the vismaps only with Film \"film_noop\"; film '" + film.name +
+                            "' writes them from its own '" +
+                            (std::string(name) == "filename" ? "string " : "integer ") + name +
+                            "': give it to the film (or name Film \"film_noop\")");
+    }
+}
+
+// A whole-face integrator uses no sampler: one the scene names with settings is told so.
+void warnUnusedSampler(const ResolvedPlugin& sampler, const ResolvedPlugin& integrator,
+                       Diagnostics& diag) {
+    if (!sampler.spec) return;
+    for (const Param& p : sampler.spec->params.params()) {
+        const bool seedPairing = (p.name == "xresolution" || p.name == "yresolution") &&
+                                 p.numbers.size() == 1 && p.numbers[0] == 1;
+        if (seedPairing) continue;
+        diag.warning(p.location, "sampler '" + sampler.name +
+                                     "' is not used: surface integrator '" + integrator.name +
+                                     "' renders whole faces (beam samples), so '" +
+                                     p.declaration() + "' has no effect");
+        return;
+    }
+}
+
 }  // namespace
 
 const char* defaultPluginName(PluginCategory category) {
@@ -304,8 +378,15 @@ void checkParameters(const ParamSet& params, const PluginInfo& info,
 
 std::vector<std::string> compatibilityConflicts(const std::vector<ResolvedPlugin>& plugins) {
     std::vector<std::string> conflicts;
+    // A whole-face integrator uses no sampler: what the sampler needs or is needed for is moot.
+    bool wholeFaces = false;
+    for (const ResolvedPlugin& r : plugins)
+        wholeFaces = wholeFaces || (r.category == PluginCategory::Integrator &&
+                                    r.module->info->providesCapability(Capability::WholeFaces));
     for (const ResolvedPlugin& r : plugins) {
+        if (wholeFaces && r.category == PluginCategory::Sampler) continue;
         for (const Requirement& req : r.module->info->requirements) {
+            if (wholeFaces && req.category == PluginCategory::Sampler) continue;
             const ResolvedPlugin* other = nullptr;
             for (const ResolvedPlugin& o : plugins)
                 if (o.category == req.category) other = &o;
@@ -335,8 +416,34 @@ LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry, Diagn
         out.resolved.push_back(resolve(d, c, registry, diag, imageOutput));
     }
 
+    const ResolvedPlugin integrator = out.resolved[3];
+    const PluginInfo& integratorInfo = *integrator.module->info;
+    if (integratorInfo.providesCapability(Capability::WholeFaces)) {
+        if (d.sampler.given())
+            warnUnusedSampler(out.resolved[1], integrator, diag);
+        else  // a sampler the hemicube cameras accept, never asked for a block
+            out.resolved[1] = resolve(d, PluginCategory::Sampler, registry, diag, false, nullptr,
+                                      "hemicube_sampler");
+    }
+    // An integrator with the seed's output settings and film_noop: the frames are written by a
+    // hemicube_vismap film made from the integrator's settings (film_noop's own parameters are
+    // still checked: each is refused, naming the integrator's).
+    if (integratorInfo.providesCapability(Capability::OutputSettings)) {
+        if (out.resolved[0].module->info->providesCapability(Capability::NoOutput)) {
+            CreateContext noopContext{diag, d, {}, d.camera.cameraToWorld};
+            for (const ResolvedPlugin& r : out.resolved)
+                noopContext.chosen[static_cast<int>(r.category)] = r.module->info;
+            create<Film>(out.resolved[0], noopContext, diag);
+            out.filmStandIn =
+                std::make_unique<PluginSpec>(outputSettingsFilm(out.resolved[0], integrator));
+            out.resolved[0] =
+                resolve(d, PluginCategory::Film, registry, diag, false, out.filmStandIn.get());
+        } else {
+            refuseIgnoredOutputSettings(out.resolved[0], integrator);
+        }
+    }
+
     // The accelerator is opened only if the scene names one or the integrator traces rays.
-    const ResolvedPlugin& integrator = out.resolved[3];
     bool needsRays = false;
     for (const Requirement& req : integrator.module->info->requirements)
         needsRays = needsRays || req.category == PluginCategory::Accelerator;
@@ -353,7 +460,16 @@ LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry, Diagn
     CreateContext context{diag, d, {}, d.camera.cameraToWorld};
     for (const ResolvedPlugin& r : out.resolved)
         context.chosen[static_cast<int>(r.category)] = r.module->info;
-    out.film = create<Film>(out.resolved[0], context, diag);
+    try {
+        out.film = create<Film>(out.resolved[0], context, diag);
+    } catch (const SceneError& e) {
+        // The settings are the integrator's: a message that names the film names it instead.
+        const std::string film = out.resolved[0].name + ": ";
+        if (!out.filmStandIn || e.message().rfind(film, 0) != 0) throw;
+        throwSceneError(e.location(), "surface integrator '" + integrator.name +
+                                          "' (the vismaps its settings name with film_noop): " +
+                                          e.message().substr(film.size()));
+    }
     context.film = out.film->geometry();
     out.sampler = create<Sampler>(out.resolved[1], context, diag);
     out.sampler->configure(context.film);

@@ -4,7 +4,10 @@
 // this build does not implement to a stand-in with a warning, checks every parameter against
 // the plugin's table (wrong type and missing required ones are errors, unknown ones warnings),
 // checks that the chosen plugins can work together (each conflict in one sentence that says
-// what to use instead), and only then creates them. Only the modules the scene needs are opened.
+// what to use instead), and only then creates them. A whole-face integrator (one that hands the
+// film beam samples) uses no sampler; with film_noop, one with the seed's output settings has
+// its frames written by a hemicube_vismap film made from those settings. Only the modules the scene
+// needs are opened.
 #pragma once
 
 #include <memory>
@@ -35,6 +38,9 @@ struct LoadedScene {
     std::unique_ptr<Renderer> renderer;
     std::unique_ptr<Scene> scene;
     Mat4 cameraToWorld{1.0};
+    // The film the loader made from an integrator's own output settings, where the scene names
+    // film_noop (see film_noop's reference); resolved[0].spec points here.
+    std::unique_ptr<PluginSpec> filmStandIn;
 
     const ResolvedPlugin* find(PluginCategory category) const;
 };

@@ -17,9 +17,10 @@ bool Film::frameFileComplete(const std::string& path, const FrameContext&) const
     return std::filesystem::is_regular_file(path, error);
 }
 
-bool SurfaceIntegrator::frameFileComplete(const std::string& path, const FrameContext&) const {
-    std::error_code error;
-    return std::filesystem::is_regular_file(path, error);
+void FilmFrame::addBeam(const BeamSample&) {
+    throw std::logic_error(
+        "this film takes no beam samples (it does not provide 'beam-samples'); the loader "
+        "should not have paired it with a whole-face integrator");
 }
 
 const char* categoryName(PluginCategory category) {

@@ -8,11 +8,15 @@
 // parameter table is the single source of the plugin's parameter checking, of
 // `pbrt --describe` and of docs/plugins.md.
 //
-// The unit of work is a block of samples (a tile, or a whole hemicube face): samplers yield
-// blocks, cameras turn blocks into rays, integrators fill blocks of values, films consume them.
+// The integrator's unit of work is a frame (or a batch of frames, as it declares): it renders
+// them into the film's frames, which are the only writers of files. An integrator that answers
+// rays is a BlockIntegrator, one adaptor over the per-block chain (samplers yield blocks of
+// samples, cameras turn them into rays, evaluate fills values, the film accumulates them); one
+// that computes whole faces (OpenGL, beam tracing) hands the film beam samples directly.
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -174,6 +178,24 @@ struct ValueBlock {
     std::vector<glm::vec3> values;  // one per sample
 };
 
+// The generalized (beam) sample: what an integrator found over a range of directions, as in
+// beam tracing, instead of along one ray: one value per texel of the rectangle [x0, x1) x
+// [y0, y1) of one face (face 0 of an image), row-major. Each value is the texel's visible
+// fraction in [0, 1]: a binary map is the case of 0s and 1s, a coverage map (exact_visibility)
+// carries fractions. A later payload (radiance, depth) adds values of the same shape.
+struct BeamSample {
+    int face = 0;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    std::vector<float> values;  // (x1 - x0) * (y1 - y0)
+};
+
+// What an integrator knows of a whole frame in closed form (exact_visibility): the visible
+// fraction of the frame's solid angle, and its cosine-weighted counterpart. NaN = not known.
+struct FrameIntegrals {
+    double visible = std::numeric_limits<double>::quiet_NaN();
+    double cosineWeightedVisible = std::numeric_limits<double>::quiet_NaN();
+};
+
 // ---------------------------------------------------------------------------------------------
 // Interfaces. Every plugin derives from one of these.
 
@@ -199,37 +221,15 @@ class Camera : public Plugin {
                               RayBlock& out) const = 0;
 };
 
-class SurfaceIntegrator : public Plugin {
-  public:
-    // Whether evaluate() traces rays (so the accelerator must be built).
-    virtual bool needsRayQueries() const { return true; }
-    // Per frame, before its blocks (the seed's preProcess).
-    virtual void preprocess(const Scene& /*scene*/, const FrameContext& /*frame*/) {}
-    // Whether several frames may be evaluated (and preprocessed) at once on different threads.
-    virtual bool providesParallelFrames() const { return true; }
-    // Integrators that render many frames at once (the GL ones: one target, one readback) ask
-    // for batches: a renderer running frames in order first calls preprocessBatch with up to
-    // this many upcoming frames, then preprocess and the blocks of each as usual.
-    virtual int preferredBatchSize() const { return 1; }
-    virtual void preprocessBatch(const Scene& /*scene*/,
-                                 const std::vector<FrameContext>& /*frames*/) {}
-    // True if the integrator computes texels itself (a whole face from one sample) and counts
-    // them in Stats; the pipeline then does not count samples as texels.
-    virtual bool countsOwnTexels() const { return false; }
-    // Fills out.values for every sample. Thread-safe.
-    virtual void evaluate(const Scene& scene, const FrameContext& frame, const SampleBlock& block,
-                          const RayBlock& rays, ValueBlock& out) const = 0;
-    // The files the integrator itself writes for the frame (the fast GL ones), and whether one
-    // left by an earlier run is complete and holds this frame: see Film::frameFiles.
-    virtual std::vector<std::string> frameFiles(const FrameContext& /*frame*/) const { return {}; }
-    virtual bool frameFileComplete(const std::string& path, const FrameContext& frame) const;
-};
-
-// The accumulation of one frame; blocks arrive concurrently (disjoint pixels).
+// The accumulation of one frame; blocks and beam samples arrive concurrently (disjoint texels).
 class FilmFrame {
   public:
     virtual ~FilmFrame();
     virtual void addBlock(const SampleBlock& block, const ValueBlock& values) = 0;
+    // Films that provide Capability::BeamSamples take whole faces (or blocks of texels) at once;
+    // the others are never handed one (the loader pairs whole-face integrators with them only).
+    virtual void addBeam(const BeamSample& beam);
+    virtual void setIntegrals(const FrameIntegrals& /*integrals*/) {}
     // Writes the frame; returns the paths written (none for film_noop).
     virtual std::vector<std::string> write() = 0;
 };
@@ -241,9 +241,54 @@ class Film : public Plugin {
     // For --resume: the files the film writes for the frame (none by default), and whether one
     // left by an earlier run is complete and holds this frame (by default: it exists; files
     // are written atomically, so one that exists is whole). A frame is skipped when its film
-    // and integrator name at least one file and every one is complete.
+    // names at least one file and every one is complete. The film is the only writer of frame
+    // files, so it is their only judge.
     virtual std::vector<std::string> frameFiles(const FrameContext& /*frame*/) const { return {}; }
     virtual bool frameFileComplete(const std::string& path, const FrameContext& frame) const;
+};
+
+// How the frames of an integrator may be scheduled (core/frame_scheduler.h): several at once
+// on different threads, or in order on one thread (a GL context lives on one), handed over in
+// batches of up to batchSize frames (one GL target, one readback for the batch).
+struct FrameScheduling {
+    bool parallelFrames = true;
+    int batchSize = 1;
+};
+
+class ProgressReporter;
+// What an integrator renders its frames with besides the film: the scene and the other
+// plugins of the chain (BlockIntegrator uses them; whole-face integrators need only the scene).
+struct FrameWork {
+    const Scene& scene;
+    const Sampler& sampler;
+    const Camera& camera;
+    bool parallelBlocks = true;            // false when frames already run in parallel
+    ProgressReporter* progress = nullptr;  // counts samples; may be null
+};
+
+class SurfaceIntegrator : public Plugin {
+  public:
+    // Whether the integrator traces rays (so the accelerator must be built).
+    virtual bool needsRayQueries() const { return true; }
+    virtual FrameScheduling scheduling() const { return {}; }
+    // The unit of work: renders frames[k] into films[k] (begun by the caller, which writes them
+    // afterwards), and counts what it computed in Stats (texelsComputed, facesRendered). With
+    // scheduling().parallelFrames, called from several threads at once, one frame each.
+    virtual void renderFrames(const FrameWork& work, const std::vector<FrameContext>& frames,
+                              const std::vector<FilmFrame*>& films) = 0;
+};
+
+// The integrators that answer rays: one adaptor over the per-block chain. For each frame:
+// preprocess, then for each of the sampler's blocks: sampler -> camera -> evaluate -> film.
+class BlockIntegrator : public SurfaceIntegrator {
+  public:
+    // Per frame, before its blocks (the seed's preProcess).
+    virtual void preprocess(const Scene& /*scene*/, const FrameContext& /*frame*/) {}
+    // Fills out.values for every sample. Thread-safe.
+    virtual void evaluate(const Scene& scene, const FrameContext& frame, const SampleBlock& block,
+                          const RayBlock& rays, ValueBlock& out) const = 0;
+    void renderFrames(const FrameWork& work, const std::vector<FrameContext>& frames,
+                      const std::vector<FilmFrame*>& films) final;
 };
 
 struct Hit {

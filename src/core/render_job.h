@@ -44,12 +44,18 @@ struct RenderJob {
     int64_t framesInterrupted = 0;
 };
 
-// The pipeline for one frame, shared by every renderer: integrator.preprocess, then for each
-// sample block: sampler -> camera -> integrator -> film; then the film writes. Blocks run in
-// parallel when parallelBlocks is set (a renderer that runs frames in parallel passes false).
-// Returns the paths written (and records them in Stats); it does not touch job.filesWritten,
-// so frames may run concurrently. progress may be null.
+// The pipeline for frames, shared by every renderer: the film begins each frame, the
+// integrator renders them (its unit of work: one frame, or a batch it asked for; see
+// SurfaceIntegrator::renderFrames), then the film writes each. Blocks of a BlockIntegrator run
+// in parallel when parallelBlocks is set (a renderer that runs frames in parallel passes
+// false). Returns, per frame, the paths written (and records them in Stats); it does not touch
+// job.filesWritten, so frames may run concurrently. progress (samples) may be null.
 class ProgressReporter;
+std::vector<std::vector<std::string>> renderFrames(const RenderJob& job,
+                                                   const std::vector<FrameContext>& frames,
+                                                   ProgressReporter* progress,
+                                                   bool parallelBlocks = true);
+// renderFrames for one frame.
 std::vector<std::string> renderFrame(const RenderJob& job, const FrameContext& frame,
                                      ProgressReporter* progress, bool parallelBlocks = true);
 

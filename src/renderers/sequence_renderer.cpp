@@ -3,7 +3,7 @@
 // every vertex of a mesh of the scene (its position, offset along its normal, and the normal as
 // the view), checks the frame range and moves frames off surfaces; the core's frame scheduler
 // (core/frame_scheduler.h) runs them (shards, resume, parallel frames or GL batches, progress,
-// stops, manifests). A film or integrator writing base.ext writes base.<frame>.ext.
+// stops, manifests). A film writing base.ext writes base.<frame>.ext.
 // Parameters: see info() below (the table is the only source).
 #include <algorithm>
 #include <cmath>

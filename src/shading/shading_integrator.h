@@ -13,7 +13,7 @@
 
 namespace pbrt {
 
-class ShadingIntegrator : public SurfaceIntegrator {
+class ShadingIntegrator : public BlockIntegrator {
   public:
     // withMaterialsAndLights: see ShadingScene (false for ambient occlusion).
     explicit ShadingIntegrator(const CreateContext& context, bool withMaterialsAndLights = true);

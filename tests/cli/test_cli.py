@@ -309,7 +309,7 @@ class NothingSilentlyIgnored(unittest.TestCase):
                 self.assertRefused(
                     [scene], tmp, 1, re.escape(scene) + r":1:18: error: ",
                     "film 'film_noop' writes nothing, so its '%s' would be ignored; surface "
-                    "integrator 'exact_visibility' writes the files: give it \"%s\"" %
+                    "integrator 'exact_visibility' names the files: give it \"%s\"" %
                     (name, name))
 
     def test_outfile_and_resolution_that_nothing_would_use_are_refused(self):
@@ -320,7 +320,7 @@ class NothingSilentlyIgnored(unittest.TestCase):
             for flag, value in [("--outfile", "x.vismap"), ("--resolution", "16x16")]:
                 self.assertRefused([flag, value, scene], tmp, 2, r"^pbrt: error: ",
                                    flag + " would be ignored: film 'film_noop' writes no file, "
-                                   "and surface integrator 'visibility' writes none itself")
+                                   "and surface integrator 'visibility' names none itself")
 
     def test_image_extension_chooses_the_format_or_is_refused(self):
         with tempfile.TemporaryDirectory() as tmp:

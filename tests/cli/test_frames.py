@@ -338,7 +338,7 @@ class FrameRanges(unittest.TestCase):
             r = run([PBRT, "--quiet", "s.pbrt"], tmp)
             self.assertEqual(r.returncode, 0, r.stderr)
             self.assertRegex(r.stderr, r"s\.pbrt:1:1: warning: film 'film_noop' writes nothing, "
-                                       r"and surface integrator 'visibility' writes no file")
+                                       r"and surface integrator 'visibility' names no file")
             self.assertEqual(os.listdir(tmp), ["s.pbrt"])
 
 

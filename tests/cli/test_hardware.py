@@ -132,8 +132,10 @@ class BackEnds(unittest.TestCase):
         cases = [
             (local + 'Film "hemicube_vismap"\nSurfaceIntegrator "opengl_hemicube_visibility" '
              '"string glbackend" "vulkan"\n', "'string glbackend' must be"),
-            (local + 'Film "hemicube_vismap"\n'
-             'SurfaceIntegrator "opengl_hemicube_visibility_fast"\n', 'use Film "film_noop"'),
+            (local + 'Film "image"\n'
+             'SurfaceIntegrator "opengl_hemicube_visibility_fast"\n',
+             'use Film "hemicube_vismap", or "film_noop" to write the vismaps this '
+             "integrator's filename and resolution name"),
             ('Camera "hemisphere_camera"\nFilm "vismap"\n'
              'SurfaceIntegrator "opengl_hemicube_visibility"\n',
              'use Camera "hemicube_camera" (a local hemicube) or "hemicube_camera_global"'),

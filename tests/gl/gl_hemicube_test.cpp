@@ -502,6 +502,29 @@ TEST(GlHemicubeCulling, IntegratorParameterAndStatistics) {
             }
     mesh.sourceVertexCount = mesh.positions.size();
     Scene scene(geometry, nullptr);
+    // The integrator renders whole faces: it asks the sampler and camera for nothing.
+    struct NoSampler final : Sampler {
+        void configure(const ImageGeometry&) override {}
+        int blockCount() const override { return 0; }
+        void generateBlock(int, int, SampleBlock&) const override { ADD_FAILURE(); }
+        int64_t samplesPerFrame() const override { return 0; }
+    } sampler;
+    struct NoCamera final : Camera {
+        void generateRays(const FrameContext&, const SampleBlock&, RayBlock&) const override {
+            ADD_FAILURE();
+        }
+    } camera;
+    // Counts the beam samples: one whole face each, five a local frame.
+    struct CountingFrame final : FilmFrame {
+        int beams = 0;
+        void addBlock(const SampleBlock&, const ValueBlock&) override { ADD_FAILURE(); }
+        void addBeam(const BeamSample& beam) override {
+            EXPECT_EQ(beam.values.size(), 64u);
+            ++beams;
+        }
+        std::vector<std::string> write() override { return {}; }
+    };
+    const FrameWork work{scene, sampler, camera};
     int64_t drawn[2] = {0, 0};
     for (bool cull : {true, false}) {
         Stats::instance().reset();
@@ -509,10 +532,14 @@ TEST(GlHemicubeCulling, IntegratorParameterAndStatistics) {
         settings.resolution = 8;
         settings.cull = cull;
         GlHemicubeIntegrator integrator(settings);
+        EXPECT_FALSE(integrator.scheduling().parallelFrames);
+        EXPECT_EQ(integrator.scheduling().batchSize, settings.batch);
         std::vector<FrameContext> frames(3);
         for (int k = 0; k < 3; ++k) frames[k].index = k;
-        integrator.preprocessBatch(scene, frames);
-        integrator.preprocessBatch(scene, {FrameContext{3, 4, Mat4(1.0), ""}});
+        CountingFrame films[4];
+        integrator.renderFrames(work, frames, {&films[0], &films[1], &films[2]});
+        integrator.renderFrames(work, {FrameContext{3, 4, Mat4(1.0), ""}}, {&films[3]});
+        for (const CountingFrame& f : films) EXPECT_EQ(f.beams, 5);
         // The running total over both batches, set once (not appended) per batch.
         const std::string json = Stats::instance().toJson(0);
         const std::string key = "\"gl_triangles_drawn\": ";

@@ -1403,8 +1403,12 @@ TEST(HardCaseResolution, OddZeroAndHugeResolutionsRejected) {
          "\"integer yresolution\" 16\nSampler \"hemicube_sampler\" \"integer xresolution\" 17 "
          "\"integer yresolution\" 17\nWorldBegin\nWorldEnd\n",
          "hemicube_sampler: hemicube resolution 17 is odd"},
-        {fastGl("7"), "OpenGL hemicube: hemicube resolution 7 is odd"},
-        {fastGl("0"), "OpenGL hemicube: hemicube resolution 0 must be positive"},
+        {fastGl("7"),
+         "surface integrator 'opengl_hemicube_visibility_fast' (the vismaps its settings name with "
+         "film_noop): hemicube resolution 7 is odd"},
+        {fastGl("0"),
+         "(the vismaps its settings name with film_noop): hemicube resolution 0 must be "
+         "positive"},
         {"Camera \"hemisphere_camera\"\nFilm \"vismap\" \"integer xresolution\" 0 \"integer "
          "yresolution\" 16\nSampler \"stratified\"\nWorldBegin\nWorldEnd\n",
          "'integer xresolution' must be between 1 and 16384, got 0"},

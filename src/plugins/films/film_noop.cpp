@@ -1,6 +1,9 @@
-// Film "film_noop": accepts every block and writes nothing. For integrators that write their own
-// files (the seed's opengl_hemicube_visibility_fast), so nothing is written twice. An output
-// parameter given to it would be ignored, so each is an error naming the integrator's.
+// Film "film_noop": writes nothing. With an integrator that carries the seed's own output
+// settings (opengl_hemicube_visibility_fast, exact_visibility: Capability::OutputSettings), the
+// loader writes the frames through a hemicube_vismap film made from the integrator's filename
+// and resolution, as the seed's fastHemicube.pbrt expects; with any other integrator the run
+// keeps nothing (a warning says so). An output parameter given to it would be ignored, so each
+// is an error naming the integrator's.
 // Parameters: see info() below (the table is the only source).
 #include "core/plugin.h"
 
@@ -12,24 +15,27 @@ class NoopFilm final : public Film {
         static const PluginInfo kInfo{
             PluginCategory::Film,
             "film_noop",
-            "Writes nothing: for integrators that write their own files.",
+            "Writes nothing of its own: the seed's fast integrators' filename and resolution "
+            "name the vismaps.",
             // Every row is refused (create): they are listed so that the error can say where
             // each belongs.
             {{"string", "filename", "",
-              "refused (this film writes no file): give it to the surface integrator that "
-              "writes the files, as opengl_hemicube_visibility_fast and exact_visibility do"},
+              "refused (this film writes no file of its own): give it to the surface integrator "
+              "whose settings name the files, as opengl_hemicube_visibility_fast and "
+              "exact_visibility have"},
              {"integer", "xresolution", "",
               "refused, like filename: the integrator's sets the face resolution"},
              {"integer", "yresolution", "", "refused, like filename"}},
             {Capability::NoOutput, Capability::CubeFaces},
             {},
-            "The whole-face integrators (opengl_hemicube_visibility_fast, "
-            "opengl_hemicube_visibility_fast_global, exact_visibility) need it and write each "
-            "frame's vismap from their own \"string filename\", \"integer xresolution\" and "
-            "\"integer yresolution\". The same parameters given to this film would be ignored, "
+            "With the integrators that carry the seed's output settings "
+            "(opengl_hemicube_visibility_fast, opengl_hemicube_visibility_fast_global, "
+            "exact_visibility), each frame's vismap is written by a hemicube_vismap film made "
+            "from the integrator's \"string filename\", \"integer xresolution\" and "
+            "\"integer yresolution\"; the same parameters given to this film would be ignored, "
             "so they are an error that names the integrator's; pbrt --outfile and --resolution "
-            "set the integrator's. With an integrator that writes no file itself (visibility), "
-            "the run keeps nothing, and a warning says so."};
+            "set the integrator's. With any other integrator (visibility), the run keeps "
+            "nothing, and a warning says so."};
         return kInfo;
     }
 
@@ -44,7 +50,7 @@ class NoopFilm final : public Film {
                 "film 'film_noop' writes nothing, so its '" + declaration + "' would be ignored; ";
             if (integrator && integrator->findParam(spec.name))
                 message += "surface integrator '" + integrator->name +
-                           "' writes the files: give it \"" + declaration + "\"";
+                           "' names the files: give it \"" + declaration + "\"";
             else
                 message +=
                     "name a film that writes files (Film \"hemicube_vismap\", \"vismap\" "
@@ -53,11 +59,11 @@ class NoopFilm final : public Film {
         }
         // With an integrator that writes nothing itself either, the run computes every frame
         // and keeps nothing: allowed (the benchmarks time the pipeline so), never silent.
-        if (integrator && !integrator->findParam("filename"))
+        if (integrator && !integrator->providesCapability(Capability::OutputSettings))
             context.diagnostics.warning(
                 params.directiveLocation(),
                 "film 'film_noop' writes nothing, and surface integrator '" + integrator->name +
-                    "' writes no file itself: this run computes its frames and keeps none of "
+                    "' names no file itself: this run computes its frames and keeps none of "
                     "them; name a film that writes files (Film \"hemicube_vismap\", \"vismap\" "
                     "or \"image\") to keep the results");
         return std::make_unique<NoopFilm>();

@@ -3,10 +3,8 @@
 #include <cmath>
 
 #include "core/hemicube.h"
-#include "core/image_io.h"
 #include "core/scene.h"
 #include "core/stats.h"
-#include "core/vismap.h"
 
 namespace pbrt {
 
@@ -22,22 +20,61 @@ std::vector<ParamSpec> GlHemicubeIntegrator::commonParams(bool fast) {
          "local frame); false draws every triangle for every face (the same maps, slower)"}};
     if (fast) {
         params.push_back({"string", "filename", "hemicube_fast.vismap",
-                          "vismap written per frame (base.<frame>.ext in a sequence)"});
-        params.push_back({"integer", "xresolution", "32", "texels per face side (even)"});
+                          "with Film \"film_noop\": the vismap written per frame (base.<frame>.ext "
+                          "in a sequence); with any other film, the film's filename is used"});
+        params.push_back({"integer", "xresolution", "32",
+                          "with Film \"film_noop\": texels per face side (even)"});
         params.push_back({"integer", "yresolution", "32", "must equal xresolution"});
     }
     return params;
 }
 
+PluginInfo GlHemicubeIntegrator::pluginInfo(const char* name, bool fast, bool nameSaysGlobal) {
+    std::string summary;
+    if (nameSaysGlobal)
+        summary = std::string("The same as ") +
+                  (fast ? "opengl_hemicube_visibility_fast" : "opengl_hemicube_visibility") +
+                  " (the name for a cube map in world axes with hemicube_camera_global); the "
+                  "frame follows the camera.";
+    else if (fast)
+        summary =
+            "Renders hemicube faces with OpenGL; with film_noop its own filename and resolution "
+            "name the vismaps. The frame follows the camera (a local hemicube, or a cube map "
+            "with hemicube_camera_global).";
+    else
+        summary =
+            "Renders hemicube faces with OpenGL, whole faces into the film; the frame follows "
+            "the camera (a local hemicube, or a cube map with hemicube_camera_global).";
+    std::vector<Capability> provides = {Capability::Visibility, Capability::Gl,
+                                        Capability::WholeFaces};
+    if (fast) provides.push_back(Capability::OutputSettings);
+    return PluginInfo{
+        PluginCategory::Integrator,
+        name,
+        summary,
+        commonParams(fast),
+        provides,
+        {{PluginCategory::Camera, Capability::HemicubeRays,
+          "use Camera \"hemicube_camera\" (a local hemicube) or \"hemicube_camera_global\" (a "
+          "cube map): the frame follows the camera"},
+         {PluginCategory::Film, Capability::BeamSamples,
+          fast ? "use Film \"hemicube_vismap\", or \"film_noop\" to write the vismaps this "
+                 "integrator's filename and resolution name"
+               : "use Film \"hemicube_vismap\" (or opengl_hemicube_visibility_fast with "
+                 "\"film_noop\", whose own filename and resolution then name the vismaps)"}},
+        "Each face is rendered whole and handed to the film as one beam sample: the sampler is "
+        "not used (the seed's 1x1 hemicube_sampler is accepted as written)."};
+}
+
 GlHemicubeIntegrator::Settings GlHemicubeIntegrator::readSettings(const PluginParams& params,
                                                                   const CreateContext& context,
-                                                                  bool nameSaysGlobal, bool fast) {
+                                                                  bool nameSaysGlobal) {
     Settings s;
     // The frame follows the camera, whichever of the seed's names was given; a name that says
     // otherwise is told so rather than silently obeyed or refused.
     s.global = context.partnerProvides(PluginCategory::Camera, Capability::HemicubeGlobal);
-    s.fast = fast;
     s.location = params.directiveLocation();
+    const bool fast = params.info().findParam("filename") != nullptr;
     if (s.global != nameSaysGlobal)
         context.diagnostics.warning(
             s.location,
@@ -69,24 +106,12 @@ GlHemicubeIntegrator::Settings GlHemicubeIntegrator::readSettings(const PluginPa
     if (s.batch < 1 || s.batch > 4096)
         params.fail("batch", "'integer batch' must be between 1 and 4096");
     s.cull = params.getBool("cull");
-    if (fast) {
-        int nx = params.getInt("xresolution"), ny = params.getInt("yresolution");
-        if (nx != ny)
-            params.fail("yresolution",
-                        "hemicube faces are square: 'integer xresolution' and "
-                        "'integer yresolution' must be equal");
-        s.resolution = nx;
-        s.filename = params.getVismapOutputPath("filename");
-    } else {
-        s.resolution = context.film.xResolution;
-        if (s.resolution <= 0)
-            throwSceneError(s.location,
-                            "the per-texel OpenGL integrator answers the film's texels, but the "
-                            "film has none; use opengl_hemicube_visibility_fast with film_noop");
-    }
+    // The film's faces (with film_noop, the loader made the film from this integrator's own
+    // filename and resolution).
+    s.resolution = context.film.xResolution;
     std::string problem = validateHemicubeResolution(s.resolution);
     if (!problem.empty())
-        params.fail(fast ? "xresolution" : kGlBackendParam, "OpenGL hemicube: " + problem);
+        throwSceneError(s.location, "OpenGL hemicube: the film's faces: " + problem);
     return s;
 }
 
@@ -112,79 +137,37 @@ void GlHemicubeIntegrator::ensureRenderer(const Scene& scene) {
     Stats::instance().setValue("gl_renderer", jsonQuote(context_->summary()));
 }
 
-void GlHemicubeIntegrator::preprocessBatch(const Scene& scene,
-                                           const std::vector<FrameContext>& frames) {
-    ensureRenderer(scene);
+void GlHemicubeIntegrator::renderFrames(const FrameWork& work,
+                                        const std::vector<FrameContext>& frames,
+                                        const std::vector<FilmFrame*>& films) {
+    if (frames.empty()) return;
+    ensureRenderer(work.scene);
     std::vector<Mat4> placements;
-    std::vector<const FrameContext*> todo;
-    for (const FrameContext& f : frames)
-        if (!cached_.count(f.index)) {
-            placements.push_back(f.cameraToWorld);
-            todo.push_back(&f);
-        }
-    if (todo.empty()) return;
-    std::vector<std::vector<uint8_t>> faces = renderer_->render(placements);
+    for (const FrameContext& f : frames) placements.push_back(f.cameraToWorld);
+    std::vector<std::vector<uint8_t>> faces;
+    {
+        StageTimer timer(Stats::Visibility);
+        faces = renderer_->render(placements);
+    }
     // The renderer's running total (setValue replaces the entry).
     Stats::instance().setValue("gl_triangles_drawn", std::to_string(renderer_->trianglesDrawn()));
     const int R = settings_.resolution, F = renderer_->faceCount();
-    for (size_t k = 0; k < todo.size(); ++k) {
-        if (!settings_.fast) {
-            cached_[todo[k]->index] = std::move(faces[k]);
-            continue;
+    const size_t perFace = static_cast<size_t>(R) * R;
+    StageTimer timer(Stats::Film);
+    BeamSample beam;
+    beam.x1 = beam.y1 = R;
+    beam.values.resize(perFace);
+    for (size_t k = 0; k < frames.size(); ++k) {
+        for (int f = 0; f < F; ++f) {
+            beam.face = f;
+            const uint8_t* blocked = &faces[k][f * perFace];
+            for (size_t t = 0; t < perFace; ++t) beam.values[t] = blocked[t] ? 0.0f : 1.0f;
+            films[k]->addBeam(beam);
         }
-        // The fast path: the frame's vismap, straight from the readback.
-        Vismap map = makeVismap(settings_.global ? VismapFrameType::Global : VismapFrameType::Local,
-                                static_cast<uint32_t>(R), static_cast<uint32_t>(R), 0);
-        setVismapFrame(map.header, todo[k]->cameraToWorld, todo[k]->index);
-        for (int f = 0; f < F; ++f)
-            for (size_t t = 0; t < static_cast<size_t>(R) * R; ++t)
-                map.faces[f][t] = faces[k][f * static_cast<size_t>(R) * R + t] ? 0 : 1;
-        vismapClearBelowHorizon(map);
-        std::string path = insertFileSuffix(settings_.filename, todo[k]->fileSuffix);
-        writeVismapFile(path, map);
-        Stats::instance().addFileWritten(path);
+        std::vector<uint8_t>().swap(faces[k]);
         Stats::instance().texelsComputed +=
             settings_.global ? globalTexelCount(R) : localTexelCount(R);
-        cached_[todo[k]->index];  // marks it done
-    }
-}
-
-std::vector<std::string> GlHemicubeIntegrator::frameFiles(const FrameContext& frame) const {
-    if (!settings_.fast) return {};  // the film writes the frame
-    return {insertFileSuffix(settings_.filename, frame.fileSuffix)};
-}
-
-bool GlHemicubeIntegrator::frameFileComplete(const std::string& path,
-                                             const FrameContext& frame) const {
-    const uint32_t R = static_cast<uint32_t>(settings_.resolution);
-    return vismapFileHoldsFrame(path,
-                                settings_.global ? VismapFrameType::Global : VismapFrameType::Local,
-                                R, R, frame.index, frame.cameraToWorld);
-}
-
-void GlHemicubeIntegrator::preprocess(const Scene& scene, const FrameContext& frame) {
-    // Frames come in order: what lies behind is no longer needed.
-    cached_.erase(cached_.begin(), cached_.lower_bound(frame.index));
-    if (!cached_.count(frame.index)) preprocessBatch(scene, {frame});
-}
-
-void GlHemicubeIntegrator::evaluate(const Scene&, const FrameContext& frame,
-                                    const SampleBlock& block, const RayBlock&,
-                                    ValueBlock& out) const {
-    out.values.assign(block.samples.size(), glm::vec3(1.0f));
-    if (settings_.fast) return;  // the frame was written in preprocess; film_noop ignores these
-    auto it = cached_.find(frame.index);
-    const int R = settings_.resolution;
-    if (it == cached_.end() || block.face < 0 || block.face >= renderer_->faceCount() ||
-        block.faceResolution <= 0)
-        return;
-    const std::vector<uint8_t>& faces = it->second;
-    const double scale = static_cast<double>(R) / block.faceResolution;
-    for (size_t k = 0; k < block.samples.size(); ++k) {
-        int i = std::min(R - 1, static_cast<int>(block.samples[k].imageX * scale));
-        int j = std::min(R - 1, static_cast<int>(block.samples[k].imageY * scale));
-        bool blocked = faces[(static_cast<size_t>(block.face) * R + j) * R + i] != 0;
-        out.values[k] = glm::vec3(blocked ? 0.0f : 1.0f);
+        Stats::instance().facesRendered += F;
     }
 }
 

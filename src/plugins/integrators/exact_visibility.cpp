@@ -1,24 +1,21 @@
-// Surface integrator "exact_visibility": beam-traced hemicubes (Heckbert and Hanrahan 1984, as
-// the seed cites). For each texel of each frame's hemicube (or cube map) it computes the exact
-// visible fraction of the texel's solid angle: the union of every occluder's projection,
-// integrated in closed form over the texel (src/beam/beam_tracer.h). Like the fast GL
-// integrators it writes each frame's vismap itself (a coverage map, docs/formats.md), with
-// the frame's exact solid-angle and cosine-weighted visible fractions in its header; use it
-// with a 1x1 hemicube_sampler and film_noop. Parameters: see info() below (the table is the
-// only source).
+// Surface integrator "exact_visibility": beam-traced hemicubes (Heckbert and Hanrahan 1984). For
+// each texel of each frame's hemicube (or cube map) it computes the exact visible fraction of the
+// texel's solid angle: the union of every occluder's projection, integrated in closed form over
+// the texel (src/beam/beam_tracer.h). Each face goes to the film whole, as one beam sample of
+// fractions, with the frame's exact solid-angle and cosine-weighted visible fractions: the
+// hemicube_vismap film writes them as coverage maps (docs/formats.md). Parameters: see info()
+// below (the table is the only source).
 #include <algorithm>
 #include <memory>
 #include <mutex>
 
 #include "beam/beam_tracer.h"
 #include "core/hemicube.h"
-#include "core/image_io.h"
 #include "core/memory.h"
 #include "core/parallel.h"
 #include "core/plugin.h"
 #include "core/scene.h"
 #include "core/stats.h"
-#include "core/vismap.h"
 
 namespace pbrt {
 
@@ -32,19 +29,24 @@ class ExactVisibility final : public SurfaceIntegrator {
             "the occluders, integrated over each texel in closed form), written as coverage "
             "vismaps with the frame's exact visible fractions.",
             {{"string", "filename", "exact.vismap",
-              "vismap written per frame (base.<frame>.ext in a sequence)"},
-             {"integer", "xresolution", "32", "texels per face side (even)"},
+              "with Film \"film_noop\": the vismap written per frame (base.<frame>.ext in a "
+              "sequence); with any other film, the film's filename is used"},
+             {"integer", "xresolution", "32",
+              "with Film \"film_noop\": texels per face side (even)"},
              {"integer", "yresolution", "32", "must equal xresolution"},
              {"integer", "quadricsegments", "4096",
               "sides of the polygon that stands in for the outline of a sphere or disk (kept "
               "at the true solid angle or area; the rest is of order segments^-4)"}},
-            {Capability::Visibility, Capability::Exact},
+            {Capability::Visibility, Capability::Exact, Capability::WholeFaces,
+             Capability::CoverageValues, Capability::OutputSettings},
             {{PluginCategory::Camera, Capability::HemicubeRays,
               "use Camera \"hemicube_camera\" (or \"hemicube_camera_global\" for cube maps)"},
-             {PluginCategory::Film, Capability::NoOutput,
-              "use Film \"film_noop\": this integrator writes the vismaps itself"}},
-            "Use it as the fast OpenGL integrators: Sampler \"hemicube_sampler\" \"integer "
-            "xresolution\" 1 \"integer yresolution\" 1, Film \"film_noop\". The frame is the "
+             {PluginCategory::Film, Capability::BeamSamples,
+              "use Film \"hemicube_vismap\", or \"film_noop\" to write the vismaps this "
+              "integrator's filename and resolution name"}},
+            "Use it with Film \"hemicube_vismap\" (which then writes coverage maps at its "
+            "resolution), or, as the fast OpenGL integrators, with Film \"film_noop\" and this "
+            "integrator's own filename and resolution. No sampler is used. The frame is the "
             "camera's (hemicube_camera: the view is the normal, five faces; "
             "hemicube_camera_global: a cube map in world axes). Triangles seen edge-on cover "
             "nothing and are skipped (the ring around a vertex, when the eye is the vertex "
@@ -53,7 +55,6 @@ class ExactVisibility final : public SurfaceIntegrator {
     }
 
     struct Settings {
-        std::string filename;
         int resolution = 32;
         bool global = false;
         beam::BeamOptions beam;
@@ -64,13 +65,12 @@ class ExactVisibility final : public SurfaceIntegrator {
                                                    const CreateContext& context) {
         Settings s;
         s.location = params.directiveLocation();
-        const int nx = params.getInt("xresolution"), ny = params.getInt("yresolution");
-        if (nx != ny)
-            params.fail("yresolution",
-                        "hemicube faces are square: 'integer xresolution' and "
-                        "'integer yresolution' must be equal");
+        // The film's faces (with film_noop, the loader made the film from this integrator's own
+        // filename and resolution).
+        const int nx = context.film.xResolution;
         std::string problem = validateHemicubeResolution(nx);
-        if (!problem.empty()) params.fail("xresolution", "exact_visibility: " + problem);
+        if (!problem.empty())
+            throwSceneError(s.location, "exact_visibility: the film's faces: " + problem);
         s.resolution = nx;
         s.global = context.partnerProvides(PluginCategory::Camera, Capability::HemicubeGlobal);
         // Per frame in flight: each face's visible fractions and covered solid angles (doubles),
@@ -82,8 +82,7 @@ class ExactVisibility final : public SurfaceIntegrator {
             "exact_visibility at " + std::to_string(nx) + " texels per face side with " +
                 std::to_string(inFlight) + " frame(s) in flight",
             hemicubeWeightsBytes(nx) + perFrame * static_cast<uint64_t>(inFlight));
-        if (!memory.empty()) params.fail("xresolution", memory);
-        s.filename = params.getVismapOutputPath("filename");
+        if (!memory.empty()) throwSceneError(s.location, memory);
         const int segments = params.getInt("quadricsegments");
         if (segments < 8 || segments > (1 << 20))
             params.fail("quadricsegments",
@@ -96,18 +95,14 @@ class ExactVisibility final : public SurfaceIntegrator {
         : settings_(std::move(settings)), diagnostics_(diagnostics) {}
 
     bool needsRayQueries() const override { return false; }
-    bool countsOwnTexels() const override { return true; }
 
-    std::vector<std::string> frameFiles(const FrameContext& frame) const override {
-        return {insertFileSuffix(settings_.filename, frame.fileSuffix)};
-    }
-    bool frameFileComplete(const std::string& path, const FrameContext& frame) const override {
-        const uint32_t R = static_cast<uint32_t>(settings_.resolution);
-        return vismapFileHoldsFrame(path, frameType(), R, R, frame.index, frame.cameraToWorld,
-                                    VismapTexelEncoding::CoverageFloat);
+    void renderFrames(const FrameWork& work, const std::vector<FrameContext>& frames,
+                      const std::vector<FilmFrame*>& films) override {
+        for (size_t k = 0; k < frames.size(); ++k) renderFrame(work.scene, frames[k], *films[k]);
     }
 
-    void preprocess(const Scene& scene, const FrameContext& frame) override {
+  private:
+    void renderFrame(const Scene& scene, const FrameContext& frame, FilmFrame& film) {
         std::call_once(built_, [&] {
             // Held for the run: the shared table is kept only while someone holds it.
             weights_ = sharedHemicubeWeights(settings_.resolution);
@@ -125,23 +120,23 @@ class ExactVisibility final : public SurfaceIntegrator {
             hemicube.z = Vec3(c[2]);
         }
         const int R = settings_.resolution;
-        beam::ExactHemicube exact = tracer_->trace(hemicube, R, Vec3(c[2]));
-
-        Vismap map = makeCoverageVismap(frameType(), static_cast<uint32_t>(R),
-                                        static_cast<uint32_t>(R), 0.0f);
-        setVismapFrame(map.header, c, frame.index);
-        map.header.exactVisible = exact.visibleFraction;
-        map.header.exactCosineWeighted = exact.cosineWeightedVisible;
-        for (size_t f = 0; f < exact.visible.size(); ++f)
-            for (size_t t = 0; t < exact.visible[f].size(); ++t)
-                map.coverage[f][t] = static_cast<float>(exact.visible[f][t]);
-        // Below-horizon texels are 0 from the tracer, and the writer forces them so; it reads
-        // only the coverage, so the binary view need not be filled.
-        const std::string path = insertFileSuffix(settings_.filename, frame.fileSuffix);
-        writeVismapFile(path, map);
-
+        beam::ExactHemicube exact;
+        {
+            StageTimer timer(Stats::Visibility);
+            exact = tracer_->trace(hemicube, R, Vec3(c[2]));
+        }
+        {
+            StageTimer timer(Stats::Film);
+            BeamSample beam;
+            beam.x1 = beam.y1 = R;
+            for (size_t f = 0; f < exact.visible.size(); ++f) {
+                beam.face = static_cast<int>(f);
+                beam.values.assign(exact.visible[f].begin(), exact.visible[f].end());
+                film.addBeam(beam);
+            }
+            film.setIntegrals({exact.visibleFraction, exact.cosineWeightedVisible});
+        }
         Stats& stats = Stats::instance();
-        stats.addFileWritten(path);
         stats.texelsComputed += settings_.global ? globalTexelCount(R) : localTexelCount(R);
         stats.facesRendered += static_cast<int64_t>(exact.visible.size());
         // Running totals, added and published under one lock so the last write is the largest.
@@ -152,17 +147,6 @@ class ExactVisibility final : public SurfaceIntegrator {
         stats.setValue("exact_candidate_triangles", std::to_string(candidates_));
         stats.setValue("exact_union_vertices", std::to_string(unionVertices_));
         stats.setValue("exact_partial_texels", std::to_string(partialTexels_));
-    }
-
-    void evaluate(const Scene&, const FrameContext&, const SampleBlock& block, const RayBlock&,
-                  ValueBlock& out) const override {
-        // The frame was written in preprocess; film_noop ignores these.
-        out.values.assign(block.samples.size(), glm::vec3(1.0f));
-    }
-
-  private:
-    VismapFrameType frameType() const {
-        return settings_.global ? VismapFrameType::Global : VismapFrameType::Local;
     }
 
     Settings settings_;

@@ -84,7 +84,7 @@ class OpenGlPrtIntegrator final : public ShadingIntegrator {
     }
 
     // GL keeps to the thread that created the context.
-    bool providesParallelFrames() const override { return false; }
+    FrameScheduling scheduling() const override { return {false, 1}; }
 
     void preprocess(const Scene& scene, const FrameContext& frame) override {
         ShadingIntegrator::preprocess(scene, frame);

@@ -11,7 +11,7 @@
 
 namespace pbrt {
 
-class VisibilityIntegrator final : public SurfaceIntegrator {
+class VisibilityIntegrator final : public BlockIntegrator {
   public:
     static const PluginInfo& info() {
         static const PluginInfo kInfo{

@@ -18,16 +18,16 @@ class HemicubeSampler final : public Sampler {
         static const PluginInfo kInfo{
             PluginCategory::Sampler,
             "hemicube_sampler",
-            "One block per hemicube face; face in time, texel in imageX/imageY (seed B.1).",
+            "One block per hemicube face; face in time, texel in imageX/imageY.",
             {{"integer", "xresolution", "0",
               "samples per face side (0 = the film's face resolution; 1 = one sample per face)"},
              {"integer", "yresolution", "0", "must equal xresolution (faces are square)"}},
             {Capability::HemicubeFaces},
             {{PluginCategory::Camera, Capability::HemicubeRays,
               "use Camera \"hemicube_camera\" or \"hemicube_camera_global\""},
-             {PluginCategory::Film, Capability::CubeFaces,
-              "use Film \"hemicube_vismap\" (or \"film_noop\" with an integrator that writes "
-              "its own files)"}}};
+             {PluginCategory::Film, Capability::CubeFaces, "use Film \"hemicube_vismap\""}},
+            "A whole-face integrator (the OpenGL and exact ones) asks it for no block: it is "
+            "then accepted with any settings and unused (the seed's 1x1 sampler)."};
         return kInfo;
     }
 
@@ -38,8 +38,12 @@ class HemicubeSampler final : public Sampler {
             params.fail("yresolution", "hemicube faces are square: 'integer xresolution' (" +
                                            std::to_string(nx) + ") and 'integer yresolution' (" +
                                            std::to_string(ny) + ") must be equal");
-        const int filmResolution = context.film.xResolution;
-        int n = nx;
+        // A whole-face integrator asks for no block: the sampler is made empty (one sample a
+        // face, whatever its settings; the loader warns about settings other than the seed's 1).
+        const bool unused =
+            context.partnerProvides(PluginCategory::Integrator, Capability::WholeFaces);
+        const int filmResolution = unused ? 0 : context.film.xResolution;
+        int n = unused ? 1 : nx;
         if (n == 0) n = filmResolution > 0 ? filmResolution : 1;
         if (n != 1) {
             std::string problem = validateHemicubeResolution(n);
