@@ -14,7 +14,7 @@ endif()
 
 include(GNUInstallDirs)
 
-# The plugin ABI: bump when an interface in src/core/plugin.h changes incompatibly.
+# The plugin ABI: bump when an interface in src/core/plugin/plugin.h changes incompatibly.
 set(PBRT_PLUGIN_ABI 5)
 set(PBRT_PLUGIN_SUBDIR "pbrt/plugins")
 

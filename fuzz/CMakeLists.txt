@@ -10,8 +10,7 @@ set(PBRT_FUZZ_COMPILE_FLAGS
   -fno-omit-frame-pointer -g)
 set(PBRT_FUZZ_LINK_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 
-file(GLOB pbrt_core_fuzz_sources CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/src/core/*.cpp ${PROJECT_SOURCE_DIR}/src/core/shapes/*.cpp)
+file(GLOB_RECURSE pbrt_core_fuzz_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
 add_library(pbrt_core_fuzz STATIC ${pbrt_core_fuzz_sources})
 target_include_directories(pbrt_core_fuzz PUBLIC
   ${PROJECT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)

@@ -1,4 +1,4 @@
-// libFuzzer target: parsed scenes through buildGeometry (core/shapes.h): triangle meshes with
+// libFuzzer target: parsed scenes through buildGeometry (core/scene/shapes.h): triangle meshes with
 // arbitrary indices, bilinear meshes, loop subdivision, spheres and disks with odd parameters,
 // objects and instances, degenerate and non-finite transforms, plymesh files in the sandbox.
 //
@@ -11,9 +11,9 @@
 #include <exception>
 #include <string>
 
-#include "core/error.h"
-#include "core/parser.h"
-#include "core/shapes.h"
+#include "core/runtime/error.h"
+#include "core/scene/parser.h"
+#include "core/scene/shapes.h"
 #include "fuzz_common.h"
 
 namespace {

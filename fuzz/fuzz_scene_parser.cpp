@@ -1,5 +1,5 @@
 // libFuzzer target: the scene-file lexer and parser, with the scene builder behind them
-// (parseSceneString, core/parser.h).
+// (parseSceneString, core/scene/parser.h).
 //
 // Any input must either parse or be rejected with a SceneError (or another std::exception:
 // e.g. std::bad_alloc is not expected, but is an ordinary failure for this contract). Anything
@@ -13,8 +13,8 @@
 #include <exception>
 #include <string>
 
-#include "core/error.h"
-#include "core/parser.h"
+#include "core/runtime/error.h"
+#include "core/scene/parser.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {

@@ -1,5 +1,5 @@
-// libFuzzer target: the vismap file decoder (inspectVismap, decodeVismap; core/vismap.h) and the
-// run-length decoder under it (rleValidate, rleDecode; core/rle.h).
+// libFuzzer target: the vismap file decoder (inspectVismap, decodeVismap; core/vismap/vismap.h) and
+// the run-length decoder under it (rleValidate, rleDecode; core/vismap/rle.h).
 //
 // An input is one of
 //   - a vismap file ("\x89VISMAP\n..."): decoded as it is, and then again with its declared size
@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "core/rle.h"
-#include "core/vismap.h"
+#include "core/vismap/rle.h"
+#include "core/vismap/vismap.h"
 
 namespace {
 

@@ -20,7 +20,7 @@
 # artifacts/<target>/ what libFuzzer saves for a finding (crash-*, timeout-*, oom-*, leak-*);
 # logs/<target>.log the fuzzer output of the last run.
 #
-# The scene targets keep every parsed text alive (core/error.h: SourceRegistry never frees, so
+# The scene targets keep every parsed text alive (core/runtime/error.h: SourceRegistry never frees, so
 # that locations outlive the parse), so one fuzzer process grows by what it has parsed (about
 # 15 MB/s). Their run is therefore split into processes of at most PBRT_FUZZ_RUNS_PER_PROCESS
 # inputs each, one after the other on the same corpus, so that -rss_limit_mb catches real memory

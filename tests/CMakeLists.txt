@@ -58,6 +58,9 @@ set_tests_properties(cli_vismaps PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 
 # Frames placed on surfaces by hand, frame ranges that select nothing, sequences with no frame.
+add_test(NAME cli_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_layers.py)
+set_tests_properties(cli_layers PROPERTIES TIMEOUT 60 LABELS cli ENVIRONMENT
+  "PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 add_test(NAME cli_beams COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_beams.py)
 set_tests_properties(cli_beams PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

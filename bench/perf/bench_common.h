@@ -17,7 +17,7 @@ struct Geometry;
 namespace pbrt::bench {
 
 // The sequence renderer's frames (camera-to-world) for the first `count` usable vertices of
-// shape 0 (core/vertex_frames.h); defined in pbrt_bench.cpp.
+// shape 0 (core/geometry/vertex_frames.h); defined in pbrt_bench.cpp.
 std::vector<glm::dmat4> vertexFrames(const Geometry& geometry, int64_t count);
 
 class Timer {

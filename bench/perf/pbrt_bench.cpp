@@ -39,14 +39,14 @@
 #include <glm/geometric.hpp>
 
 #include "bench_common.h"
-#include "core/hemicube.h"
-#include "core/loader.h"
-#include "core/parallel.h"
-#include "core/parser.h"
-#include "core/render_job.h"
-#include "core/stats.h"
-#include "core/vertex_frames.h"
-#include "core/vismap.h"
+#include "core/geometry/vertex_frames.h"
+#include "core/hemicube/hemicube.h"
+#include "core/pipeline/render_job.h"
+#include "core/plugin/loader.h"
+#include "core/runtime/parallel.h"
+#include "core/runtime/stats.h"
+#include "core/scene/parser.h"
+#include "core/vismap/vismap.h"
 
 namespace pbrt::bench {
 

@@ -15,9 +15,9 @@
 #include <stdexcept>
 
 #include "bench_common.h"
-#include "core/hemicube.h"
-#include "core/loader.h"
-#include "core/parser.h"
+#include "core/hemicube/hemicube.h"
+#include "core/plugin/loader.h"
+#include "core/scene/parser.h"
 #include "gl/gl_context.h"
 #include "gl/gl_hemicube.h"
 

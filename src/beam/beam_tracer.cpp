@@ -9,7 +9,7 @@
 #include <polyclipping/clipper.hpp>
 
 #include "beam/polygon.h"
-#include "core/parallel.h"
+#include "core/runtime/parallel.h"
 
 namespace pbrt::beam {
 

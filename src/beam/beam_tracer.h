@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "core/hemicube.h"
-#include "core/mesh.h"
-#include "core/triangle_bvh.h"
+#include "core/geometry/mesh.h"
+#include "core/geometry/triangle_bvh.h"
+#include "core/hemicube/hemicube.h"
 
 namespace pbrt::beam {
 

@@ -1,11 +1,11 @@
 // Polygons of directions and the exact integrals over them.
 //
 // A beam is the set of directions through a polygon. On a cube face the polygon lies on the
-// face plane at unit distance from the eye, in face coordinates (sc, tc) (core/hemicube.h):
-// the direction through (sc, tc) is (sc, tc, 1) in the face's own axes (sAxis, tAxis,
-// forward). Central projection maps straight edges to great-circle arcs, so a polygon on the
-// plane is exactly a spherical polygon, and the integrals below are closed forms on its
-// vertices, with no quadrature: their only error is floating-point rounding.
+// face plane at unit distance from the eye, in face coordinates (sc, tc)
+// (core/hemicube/hemicube.h): the direction through (sc, tc) is (sc, tc, 1) in the face's own axes
+// (sAxis, tAxis, forward). Central projection maps straight edges to great-circle arcs, so a
+// polygon on the plane is exactly a spherical polygon, and the integrals below are closed forms on
+// its vertices, with no quadrature: their only error is floating-point rounding.
 //
 // Polygons are closed implicitly (the last vertex joins the first) and may wind either way;
 // counter-clockwise in (x, y) is positive. Integrals of a set of polygons are sums of their
@@ -15,7 +15,7 @@
 
 #include <vector>
 
-#include "core/transform.h"
+#include "core/geometry/transform.h"
 
 namespace pbrt::beam {
 

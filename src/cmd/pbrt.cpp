@@ -15,16 +15,16 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/interrupt.h"
-#include "core/loader.h"
-#include "core/parallel.h"
-#include "core/parser.h"
-#include "core/plugin_registry.h"
-#include "core/render_job.h"
-#include "core/shard.h"
-#include "core/stats.h"
-#include "core/suggest.h"
+#include "core/pipeline/render_job.h"
+#include "core/pipeline/shard.h"
+#include "core/plugin/loader.h"
+#include "core/plugin/plugin_registry.h"
+#include "core/runtime/error.h"
+#include "core/runtime/interrupt.h"
+#include "core/runtime/parallel.h"
+#include "core/runtime/stats.h"
+#include "core/runtime/suggest.h"
+#include "core/scene/parser.h"
 #include "plugin_docs.h"
 
 namespace {

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "cmd/cli_numbers.h"
-#include "core/image_io.h"
+#include "core/image/image_io.h"
 
 namespace {
 

@@ -19,8 +19,8 @@
 #include <glm/geometric.hpp>
 
 #include "cmd/cli_numbers.h"
-#include "core/image_io.h"
-#include "core/vismap.h"
+#include "core/image/image_io.h"
+#include "core/vismap/vismap.h"
 #include "prt/haar.h"
 #include "prt/lighting.h"
 #include "prt/prt_file.h"

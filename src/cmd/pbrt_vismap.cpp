@@ -36,18 +36,18 @@
 #include <vector>
 
 #include "cmd/cli_numbers.h"
-#include "core/camera_util.h"
-#include "core/error.h"
-#include "core/hemicube.h"
-#include "core/image_io.h"
-#include "core/parser.h"
-#include "core/plugin_registry.h"
-#include "core/shapes.h"
-#include "core/shard.h"
-#include "core/stats.h"
-#include "core/vertex_frames.h"
-#include "core/vismap.h"
-#include "core/vismap_stats.h"
+#include "core/geometry/vertex_frames.h"
+#include "core/hemicube/hemicube.h"
+#include "core/image/image_io.h"
+#include "core/pipeline/shard.h"
+#include "core/plugin/camera_util.h"
+#include "core/plugin/plugin_registry.h"
+#include "core/runtime/error.h"
+#include "core/runtime/stats.h"
+#include "core/scene/parser.h"
+#include "core/scene/shapes.h"
+#include "core/vismap/vismap.h"
+#include "core/vismap/vismap_stats.h"
 
 namespace {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "core/filter.h"
+#include "core/plugin/filter.h"
 #include "shading/light.h"
 #include "shading/material.h"
 #include "shading/texture.h"

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/plugin.h"
-#include "core/plugin_registry.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/plugin_registry.h"
 
 namespace pbrt {
 

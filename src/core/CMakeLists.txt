@@ -2,7 +2,7 @@
 # loader, images, errors, progress. It includes no GL or Embree header.
 configure_file(version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @ONLY)
 
-file(GLOB PBRT_CORE_SOURCES CONFIGURE_DEPENDS *.cpp shapes/*.cpp)
+file(GLOB_RECURSE PBRT_CORE_SOURCES CONFIGURE_DEPENDS *.cpp)
 add_library(pbrt_core SHARED ${PBRT_CORE_SOURCES})
 target_include_directories(pbrt_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>

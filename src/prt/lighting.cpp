@@ -8,8 +8,8 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "core/hemicube.h"
-#include "core/transform.h"
+#include "core/geometry/transform.h"
+#include "core/hemicube/hemicube.h"
 #include "prt/haar.h"
 #include "prt/sh.h"
 

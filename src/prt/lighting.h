@@ -9,7 +9,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
-#include "core/image_io.h"
+#include "core/image/image_io.h"
 
 namespace pbrt::prt {
 

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/image_io.h"
-#include "core/vismap.h"
+#include "core/image/image_io.h"
+#include "core/vismap/vismap.h"
 #include "prt/haar.h"
 #include "prt/sh.h"
 

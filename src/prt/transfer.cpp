@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/hemicube.h"
+#include "core/hemicube/hemicube.h"
 #include "prt/haar.h"
 #include "prt/sh.h"
 

@@ -11,7 +11,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "core/vismap.h"
+#include "core/vismap/vismap.h"
 
 namespace pbrt::prt {
 

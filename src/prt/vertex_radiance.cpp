@@ -8,10 +8,10 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/hemicube.h"
-#include "core/parallel.h"
-#include "core/stats.h"
-#include "core/vismap.h"
+#include "core/hemicube/hemicube.h"
+#include "core/runtime/parallel.h"
+#include "core/runtime/stats.h"
+#include "core/vismap/vismap.h"
 #include "prt/haar.h"
 #include "prt/sh.h"
 #include "prt/transfer.h"

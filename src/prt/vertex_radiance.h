@@ -15,8 +15,8 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
-#include "core/plugin.h"
-#include "core/scene.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/scene.h"
 #include "prt/lighting.h"
 #include "shading/shading_scene.h"
 

@@ -2,9 +2,9 @@
 // (the seed's sequence renderer). Placements come from the positions/views/ups lists, or from
 // every vertex of a mesh of the scene (its position, offset along its normal, and the normal as
 // the view), checks the frame range and moves frames off surfaces; the core's frame scheduler
-// (core/frame_scheduler.h) runs them (shards, resume, parallel frames or GL batches, progress,
-// stops, manifests). A film writing base.ext writes base.<frame>.ext.
-// Parameters: see info() below (the table is the only source).
+// (core/pipeline/frame_scheduler.h) runs them (shards, resume, parallel frames or GL batches,
+// progress, stops, manifests). A film writing base.ext writes base.<frame>.ext. Parameters: see
+// info() below (the table is the only source).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -12,14 +12,15 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/frame_scheduler.h"
-#include "core/hemicube.h"
-#include "core/plugin.h"
-#include "core/render_job.h"
-#include "core/scene.h"
-#include "core/stats.h"
-#include "core/surface_offset.h"
-#include "core/vertex_frames.h"
+#include "core/geometry/surface_offset.h"
+#include "core/geometry/vertex_frames.h"
+#include "core/hemicube/hemicube.h"
+#include "core/pipeline/frame_scheduler.h"
+#include "core/pipeline/render_job.h"
+#include "core/plugin/camera_util.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/scene.h"
+#include "core/runtime/stats.h"
 
 namespace pbrt {
 
@@ -139,7 +140,8 @@ class SequenceRenderer final : public Renderer {
         }
         begin = std::min(begin, count);
         end = std::min(end, count);
-        // The run's frames [begin, end), of which this shard renders its part (core/shard.h).
+        // The run's frames [begin, end), of which this shard renders its part
+        // (core/pipeline/shard.h).
         FrameSchedule schedule = scheduleFrames(job, begin, end);
         const int64_t runBegin = schedule.runBegin, runEnd = schedule.runEnd;
         begin = schedule.shardBegin;
@@ -147,7 +149,7 @@ class SequenceRenderer final : public Renderer {
         std::vector<int64_t> skippedFrames;
 
         // Explicit frames on a surface are moved off it as meshshape frames are
-        // (core/surface_offset.h); meshshape frames already were, by vertexPlacements.
+        // (core/geometry/surface_offset.h); meshshape frames already were, by vertexPlacements.
         std::optional<SurfaceProximity> surfaces;
         double offsetDistance = 0;
         if (meshShape_ < 0 && offsetAxis_ != 0 && frameOptions_.normalOffset > 0) {

@@ -5,11 +5,12 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/plugin.h"
-#include "core/progress.h"
-#include "core/render_job.h"
-#include "core/stats.h"
-#include "core/surface_offset.h"
+#include "core/geometry/surface_offset.h"
+#include "core/pipeline/render_job.h"
+#include "core/plugin/camera_util.h"
+#include "core/plugin/plugin.h"
+#include "core/runtime/progress.h"
+#include "core/runtime/stats.h"
 
 namespace pbrt {
 
@@ -49,7 +50,7 @@ class StillRenderer final : public Renderer {
         frame.cameraToWorld = job.cameraToWorld;
         if (offsetAxis_ != 0 && normalOffset_ > 0) {
             // A LookAt eye on a surface (a box's corner, a groove's crease) gets the limit from
-            // just above it, as every frame does (core/surface_offset.h).
+            // just above it, as every frame does (core/geometry/surface_offset.h).
             const SurfaceProximity surfaces(job.scene.geometry());
             const double distance = surfaceOffsetDistance(job.scene.geometry(), normalOffset_);
             const Vec3 axis = glm::normalize(Vec3(frame.cameraToWorld[offsetAxis_]));

@@ -7,10 +7,10 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "core/image_io.h"
-#include "core/loader.h"
-#include "core/stats.h"
-#include "core/transform.h"
+#include "core/geometry/transform.h"
+#include "core/image/image_io.h"
+#include "core/plugin/loader.h"
+#include "core/runtime/stats.h"
 
 namespace pbrt {
 

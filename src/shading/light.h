@@ -12,9 +12,9 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
-#include "core/mesh.h"
-#include "core/plugin.h"
-#include "core/scene_description.h"
+#include "core/geometry/mesh.h"
+#include "core/plugin/plugin.h"
+#include "core/scene/scene_description.h"
 #include "shading/spectrum.h"
 #include "shading/warp.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/loader.h"
+#include "core/plugin/loader.h"
 
 namespace pbrt {
 

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "core/plugin.h"
-#include "core/scene_description.h"
+#include "core/plugin/plugin.h"
+#include "core/scene/scene_description.h"
 #include "shading/bsdf.h"
 #include "shading/texture.h"
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/stats.h"
+#include "core/runtime/stats.h"
 
 namespace pbrt {
 

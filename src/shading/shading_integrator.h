@@ -7,8 +7,8 @@
 #include <memory>
 #include <mutex>
 
-#include "core/plugin.h"
-#include "core/sampling.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/sampling.h"
 #include "shading/shading_scene.h"
 
 namespace pbrt {

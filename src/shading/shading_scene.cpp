@@ -6,8 +6,8 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "core/loader.h"
-#include "core/transform.h"
+#include "core/geometry/transform.h"
+#include "core/plugin/loader.h"
 
 namespace pbrt {
 

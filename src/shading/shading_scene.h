@@ -10,8 +10,8 @@
 #include <memory>
 #include <vector>
 
-#include "core/plugin.h"
-#include "core/scene.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/scene.h"
 #include "shading/bsdf.h"
 #include "shading/light.h"
 #include "shading/material.h"

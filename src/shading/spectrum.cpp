@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/stats.h"
+#include "core/runtime/stats.h"
 
 namespace pbrt {
 

@@ -12,8 +12,8 @@
 
 #include <glm/vec3.hpp>
 
-#include "core/error.h"
-#include "core/params.h"
+#include "core/runtime/error.h"
+#include "core/scene/params.h"
 
 namespace pbrt {
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/image_io.h"
-#include "core/loader.h"
-#include "core/stats.h"
+#include "core/image/image_io.h"
+#include "core/plugin/loader.h"
+#include "core/runtime/stats.h"
 
 namespace pbrt {
 

@@ -12,8 +12,8 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "core/plugin.h"
-#include "core/scene_description.h"
+#include "core/plugin/plugin.h"
+#include "core/scene/scene_description.h"
 #include "shading/spectrum.h"
 
 namespace pbrt {

@@ -14,7 +14,7 @@
 
 #include "beam/beam_tracer.h"
 #include "beam/polygon.h"
-#include "core/hemicube.h"
+#include "core/hemicube/hemicube.h"
 #include "support/references.h"
 
 namespace pbrt::beam {

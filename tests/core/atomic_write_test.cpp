@@ -1,4 +1,4 @@
-// writeFileAtomically (core/image_io.h): the file appears complete under its name or not at
+// writeFileAtomically (core/image/image_io.h): the file appears complete under its name or not at
 // all, replaces an existing one, leaves no temporary behind, and names the file when it fails.
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/image_io.h"
+#include "core/image/image_io.h"
 
 namespace pbrt {
 namespace {

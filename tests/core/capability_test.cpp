@@ -1,10 +1,10 @@
-// Capabilities are a type with one spelling each (core/capability.h).
+// Capabilities are a type with one spelling each (core/plugin/capability.h).
 #include <gtest/gtest.h>
 
 #include <set>
 #include <string>
 
-#include "core/capability.h"
+#include "core/plugin/capability.h"
 
 namespace pbrt {
 namespace {

@@ -1,11 +1,11 @@
-// Pixel filters (core/filter.h): weights at known points, radii in both spellings, parameter
+// Pixel filters (core/plugin/filter.h): weights at known points, radii in both spellings, parameter
 // checks through the tables, unknown names.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/filter.h"
-#include "core/parser.h"
+#include "core/plugin/filter.h"
+#include "core/scene/parser.h"
 
 namespace pbrt {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/hemicube.h"
+#include "core/hemicube/hemicube.h"
 
 #include <cmath>
 #include <functional>

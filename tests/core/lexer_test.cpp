@@ -1,4 +1,4 @@
-#include "core/lexer.h"
+#include "core/scene/lexer.h"
 
 #include <cmath>
 #include <string>
@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "core/parser.h"
+#include "core/runtime/error.h"
+#include "core/scene/parser.h"
 
 namespace pbrt {
 namespace {

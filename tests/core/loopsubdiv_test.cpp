@@ -16,7 +16,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/shapes.h"
+#include "core/scene/shapes.h"
 
 namespace pbrt {
 namespace {

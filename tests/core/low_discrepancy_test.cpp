@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/sampling.h"
+#include "core/plugin/sampling.h"
 
 namespace pbrt {
 namespace {

@@ -1,13 +1,13 @@
-#include "core/params.h"
+#include "core/scene/params.h"
 
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "core/parser.h"
-#include "core/scene_description.h"
+#include "core/runtime/error.h"
+#include "core/scene/parser.h"
+#include "core/scene/scene_description.h"
 
 namespace pbrt {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/parser.h"
+#include "core/scene/parser.h"
 
 #include <unistd.h>
 
@@ -14,10 +14,10 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "core/error.h"
-#include "core/scene_builder.h"
-#include "core/scene_description.h"
-#include "core/transform.h"
+#include "core/geometry/transform.h"
+#include "core/runtime/error.h"
+#include "core/scene/scene_builder.h"
+#include "core/scene/scene_description.h"
 
 namespace pbrt {
 namespace {

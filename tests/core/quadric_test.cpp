@@ -10,8 +10,8 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "core/mesh.h"
-#include "core/shapes.h"
+#include "core/geometry/mesh.h"
+#include "core/scene/shapes.h"
 
 namespace pbrt {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/rle.h"
+#include "core/vismap/rle.h"
 
 #include <cstdint>
 #include <random>

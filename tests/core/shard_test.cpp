@@ -6,7 +6,7 @@
 
 #include <fstream>
 
-#include "core/shard.h"
+#include "core/pipeline/shard.h"
 
 namespace pbrt {
 namespace {

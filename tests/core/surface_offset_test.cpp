@@ -1,5 +1,6 @@
-// The rule for frames on surfaces (core/surface_offset.h): point-triangle distances against a
-// brute-force search, the float-aware offset, and which points lie near triangles and quadrics.
+// The rule for frames on surfaces (core/geometry/surface_offset.h): point-triangle distances
+// against a brute-force search, the float-aware offset, and which points lie near triangles and
+// quadrics.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +8,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/surface_offset.h"
+#include "core/geometry/surface_offset.h"
 
 namespace pbrt {
 namespace {

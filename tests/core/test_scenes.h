@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/parser.h"
+#include "core/scene/parser.h"
 
 namespace pbrt::testing {
 

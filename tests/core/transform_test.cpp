@@ -1,4 +1,4 @@
-#include "core/transform.h"
+#include "core/geometry/transform.h"
 
 #include <cmath>
 #include <limits>

@@ -1,6 +1,6 @@
-// The frames at mesh vertices (core/vertex_frames.h): one per source vertex, off the surface
-// along the outward normal, skipped where there is no normal, and the winding test.
-#include "core/vertex_frames.h"
+// The frames at mesh vertices (core/geometry/vertex_frames.h): one per source vertex, off the
+// surface along the outward normal, skipped where there is no normal, and the winding test.
+#include "core/geometry/vertex_frames.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "core/vismap.h"
+#include "core/vismap/vismap.h"
 
 #include <unistd.h>
 
@@ -15,9 +15,9 @@
 
 #include <gtest/gtest.h>
 
-#include "core/hemicube.h"
-#include "core/rle.h"
-#include "core/vismap_stats.h"
+#include "core/hemicube/hemicube.h"
+#include "core/vismap/rle.h"
+#include "core/vismap/vismap_stats.h"
 
 namespace pbrt {
 namespace {
@@ -302,7 +302,8 @@ TEST(VismapTest, EncodingIsDeterministic) {
 // ---- The local hemicube ------------------------------------------------------------------------
 
 TEST(VismapTest, HorizonRangesAreTheDocumentedOnes) {
-    // The format's contract (docs/formats.md), checked against core/hemicube.h's definition.
+    // The format's contract (docs/formats.md), checked against core/hemicube/hemicube.h's
+    // definition.
     const int R = 8;
     for (int k = 0; k < R; ++k) {
         for (int other = 0; other < R; ++other) {

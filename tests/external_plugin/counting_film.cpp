@@ -4,7 +4,7 @@
 #include <fstream>
 #include <mutex>
 
-#include "core/plugin.h"
+#include "core/plugin/plugin.h"
 
 namespace {
 

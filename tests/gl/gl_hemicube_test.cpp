@@ -17,11 +17,11 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "core/hemicube.h"
-#include "core/parser.h"
-#include "core/scene.h"
-#include "core/shapes.h"
-#include "core/stats.h"
+#include "core/hemicube/hemicube.h"
+#include "core/plugin/scene.h"
+#include "core/runtime/stats.h"
+#include "core/scene/parser.h"
+#include "core/scene/shapes.h"
 #include "gl/gl_context.h"
 #include "gl/gl_hemicube_integrator.h"
 

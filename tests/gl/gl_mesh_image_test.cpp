@@ -22,7 +22,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "core/plugin_registry.h"
+#include "core/plugin/plugin_registry.h"
 #include "gl/gl_context.h"
 
 namespace pbrt {

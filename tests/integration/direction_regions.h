@@ -16,9 +16,9 @@
 
 #include <gtest/gtest.h>
 
-#include "core/hemicube.h"
-#include "core/vismap.h"
-#include "core/vismap_stats.h"
+#include "core/hemicube/hemicube.h"
+#include "core/vismap/vismap.h"
+#include "core/vismap/vismap_stats.h"
 #include "support/references.h"
 
 namespace pbrt::testing {

@@ -33,15 +33,15 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/error.h"
-#include "core/hemicube.h"
-#include "core/loader.h"
-#include "core/memory.h"
-#include "core/parser.h"
-#include "core/render_job.h"
-#include "core/vertex_frames.h"
-#include "core/vismap.h"
-#include "core/vismap_stats.h"
+#include "core/geometry/vertex_frames.h"
+#include "core/hemicube/hemicube.h"
+#include "core/pipeline/render_job.h"
+#include "core/plugin/loader.h"
+#include "core/runtime/error.h"
+#include "core/runtime/memory.h"
+#include "core/scene/parser.h"
+#include "core/vismap/vismap.h"
+#include "core/vismap/vismap_stats.h"
 #include "support/references.h"
 
 namespace pbrt {
@@ -502,8 +502,8 @@ TEST_P(HardCaseClosure, InsideBoxRaysThroughVerticesAndEdges) {
 // (flat vertices, edges and corners), a thin slab (box 1 x 1 x 2^-8: at its corners the normal
 // is 0.008 rad from the big faces' normal, and the offset's component off the side faces is
 // below half a float spacing, so the frame would round onto the side faces' planes; see
-// offsetOffFloat in core/surface_offset.h) and a tetrahedron (sharp corners whose normal cones
-// are narrow).
+// offsetOffFloat in core/geometry/surface_offset.h) and a tetrahedron (sharp corners whose normal
+// cones are narrow).
 struct Solid {
     const char* name;
     Mesh mesh;
@@ -798,7 +798,7 @@ std::string scaledClutter(double scale) {
 // k = -100 ... 120: extents from 3e-30 to 1e37, the frames' offsets (2^-20 of the extent) still
 // normal floats. The float ray/triangle tests multiply three coordinates and would under- or
 // overflow beyond about 2^+-42 (they did: thousands of texels wrong at 2^+-60) but for the
-// accelerators' normalization (normalizingScale, core/mesh.h). Bound: every texel of every
+// accelerators' normalization (normalizingScale, core/geometry/mesh.h). Bound: every texel of every
 // frame equals the unscaled run's (bit-identical) and every header position is exactly scaled,
 // ray tracers and GL alike.
 TEST_P(HardCaseScale, PowersOfTwoGiveIdenticalMaps) {
@@ -1600,8 +1600,8 @@ INSTANTIATE_TEST_SUITE_P(HardCase, HardCaseGlNearPlane, ::testing::Values(true, 
                          });
 
 // ---------------------------------------------------------------------------------------------
-// 10. Frames placed on a surface by hand (core/surface_offset.h): explicit positions and LookAt
-// eyes on a surface get the limit from just above it, as meshshape frames do, on every back
+// 10. Frames placed on a surface by hand (core/geometry/surface_offset.h): explicit positions and
+// LookAt eyes on a surface get the limit from just above it, as meshshape frames do, on every back
 // end: "embree" (robust), "embree-fast" (robust off), "objectlist", "gl" (EGL, or what "auto"
 // picks), "gl-osmesa", "exact" (exact_visibility, coverage maps).
 

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/image_io.h"
-#include "core/loader.h"
-#include "core/parser.h"
-#include "core/render_job.h"
+#include "core/image/image_io.h"
+#include "core/pipeline/render_job.h"
+#include "core/plugin/loader.h"
+#include "core/scene/parser.h"
 
 namespace pbrt {
 namespace {

@@ -37,14 +37,14 @@
 
 #include <glm/geometric.hpp>
 
-#include "core/hemicube.h"
-#include "core/loader.h"
-#include "core/parallel.h"
-#include "core/parser.h"
-#include "core/render_job.h"
-#include "core/stats.h"
-#include "core/vismap.h"
-#include "core/vismap_stats.h"
+#include "core/hemicube/hemicube.h"
+#include "core/pipeline/render_job.h"
+#include "core/plugin/loader.h"
+#include "core/runtime/parallel.h"
+#include "core/runtime/stats.h"
+#include "core/scene/parser.h"
+#include "core/vismap/vismap.h"
+#include "core/vismap/vismap_stats.h"
 #include "support/references.h"
 
 namespace pbrt {

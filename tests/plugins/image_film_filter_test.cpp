@@ -8,11 +8,11 @@
 #include <cmath>
 #include <functional>
 
-#include "core/filter.h"
-#include "core/image_io.h"
-#include "core/loader.h"
-#include "core/parallel.h"
-#include "core/parser.h"
+#include "core/image/image_io.h"
+#include "core/plugin/filter.h"
+#include "core/plugin/loader.h"
+#include "core/runtime/parallel.h"
+#include "core/scene/parser.h"
 
 namespace pbrt {
 namespace {

@@ -6,9 +6,9 @@
 #include <map>
 #include <set>
 
-#include "core/loader.h"
-#include "core/parser.h"
-#include "core/sampling.h"
+#include "core/plugin/loader.h"
+#include "core/plugin/sampling.h"
+#include "core/scene/parser.h"
 
 namespace pbrt {
 namespace {

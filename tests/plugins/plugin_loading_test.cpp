@@ -8,10 +8,10 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "core/loader.h"
-#include "core/parser.h"
-#include "core/plugin_registry.h"
-#include "core/stats.h"
+#include "core/plugin/loader.h"
+#include "core/plugin/plugin_registry.h"
+#include "core/runtime/stats.h"
+#include "core/scene/parser.h"
 
 namespace pbrt {
 namespace {

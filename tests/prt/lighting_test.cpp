@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/hemicube.h"
-#include "core/image_io.h"
+#include "core/hemicube/hemicube.h"
+#include "core/image/image_io.h"
 #include "prt/haar.h"
 #include "prt/sh.h"
 #include "prt_test_util.h"

@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/vismap.h"
+#include "core/vismap/vismap.h"
 
 namespace pbrt::prt {
 namespace {

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/hemicube.h"
+#include "core/hemicube/hemicube.h"
 #include "prt_test_util.h"
 
 namespace pbrt::prt {

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/hemicube.h"
+#include "core/hemicube/hemicube.h"
 #include "prt/haar.h"
 #include "prt/lighting.h"
 #include "prt/sh.h"

@@ -14,8 +14,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/image_io.h"
-#include "core/transform.h"
+#include "core/geometry/transform.h"
+#include "core/image/image_io.h"
 #include "shading_test_util.h"
 
 namespace pbrt {

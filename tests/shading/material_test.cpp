@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/parser.h"
+#include "core/scene/parser.h"
 #include "shading_test_util.h"
 
 namespace pbrt {

@@ -11,9 +11,9 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "core/error.h"
-#include "core/params.h"
-#include "core/sampling.h"
+#include "core/plugin/sampling.h"
+#include "core/runtime/error.h"
+#include "core/scene/params.h"
 
 namespace pbrt::test {
 

@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/image_io.h"
-#include "core/parser.h"
+#include "core/image/image_io.h"
+#include "core/scene/parser.h"
 #include "shading_test_util.h"
 
 namespace pbrt {

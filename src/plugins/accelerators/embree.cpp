@@ -1,8 +1,8 @@
 // Accelerator "embree": Intel Embree 3 BVH for triangles, with spheres and disks intersected
 // exactly through user geometry. Robust mode (watertight traversal, no cracks where rays pass
 // through shared edges) is on by default; the accuracy report measures what it costs.
-// Embree sees the scene scaled by normalizingScale (core/mesh.h), a power of two that brings its
-// coordinates to about 1: its float tests multiply three coordinates, which underflow or
+// Embree sees the scene scaled by normalizingScale (core/geometry/mesh.h), a power of two that
+// brings its coordinates to about 1: its float tests multiply three coordinates, which underflow or
 // overflow for scenes smaller than about 2^-40 or larger than 2^40, and scaled so, a scene and
 // its power-of-two multiples give bit-identical answers. Rays are scaled alike; a ray's
 // tMax >= kRayUnbounded has no end.
@@ -14,7 +14,7 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "core/plugin.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

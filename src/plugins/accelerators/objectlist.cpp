@@ -1,14 +1,14 @@
 // Accelerator "objectlist": the scene as a flat list, every query tests every primitive. No
 // acceleration, nothing to build: the seed's choice beside the OpenGL integrators, and an
 // independent second implementation to check Embree against on small scenes. Triangles are
-// tested in the scene scaled by normalizingScale (core/mesh.h), as Embree does, so that tiny
-// and huge scenes work and power-of-two multiples of a scene give bit-identical answers; a
+// tested in the scene scaled by normalizingScale (core/geometry/mesh.h), as Embree does, so that
+// tiny and huge scenes work and power-of-two multiples of a scene give bit-identical answers; a
 // ray's tMax >= kRayUnbounded has no end.
 // Parameters: see info() below (the table is the only source).
 #include <limits>
 
-#include "core/plugin.h"
-#include "core/ray_triangle.h"
+#include "core/geometry/ray_triangle.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

@@ -1,10 +1,10 @@
 // Camera "hemicube_camera": rays through the texel centres of the hemicube above the camera
 // position, in the camera frame: +Z (the top face) is the view direction, the side faces are
 // computed above the horizon only (the hemicube sampler yields just those texels).
-// Face order, axes and texel centres: src/core/hemicube.h (docs/hemicube.md).
+// Face order, axes and texel centres: src/core/hemicube/hemicube.h (docs/hemicube.md).
 // Parameters: see info() below (the table is the only source).
-#include "core/camera_util.h"
-#include "core/plugin.h"
+#include "core/plugin/camera_util.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

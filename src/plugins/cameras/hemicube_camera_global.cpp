@@ -1,10 +1,10 @@
 // Camera "hemicube_camera_global": rays through the texel centres of a cube map at the camera
 // position, aligned with the world axes (the seed's "postfix global", for bases such as
 // wavelets that cannot be rotated per vertex): all six faces.
-// Face order, axes and texel centres: src/core/hemicube.h (docs/hemicube.md).
+// Face order, axes and texel centres: src/core/hemicube/hemicube.h (docs/hemicube.md).
 // Parameters: see info() below (the table is the only source).
-#include "core/camera_util.h"
-#include "core/plugin.h"
+#include "core/plugin/camera_util.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

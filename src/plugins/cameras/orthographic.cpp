@@ -1,7 +1,7 @@
 // Camera "orthographic": parallel rays along the camera's +z through the screen window.
 // Parameters: see info() below (the table is the only source).
-#include "core/camera_util.h"
-#include "core/plugin.h"
+#include "core/plugin/camera_util.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

@@ -2,8 +2,8 @@
 // Parameters: see info() below (the table is the only source).
 #include <cmath>
 
-#include "core/camera_util.h"
-#include "core/plugin.h"
+#include "core/plugin/camera_util.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

@@ -5,7 +5,7 @@
 // keeps nothing (a warning says so). An output parameter given to it would be ignored, so each
 // is an error naming the integrator's.
 // Parameters: see info() below (the table is the only source).
-#include "core/plugin.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

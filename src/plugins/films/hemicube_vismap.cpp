@@ -2,12 +2,12 @@
 // frame (docs/formats.md). A local camera gives a local map (five faces, below-horizon texels 0),
 // a global camera all six faces. Each texel is 1 when the mean of its samples is >= 1/2; with an
 // integrator whose values are visible fractions (exact_visibility) the file is a coverage map.
-// Implementation shared with the "vismap" film: core/vismap_film.h. Parameters: see info()
+// Implementation shared with the "vismap" film: core/vismap/vismap_film.h. Parameters: see info()
 // below (the table is the only source).
-#include "core/hemicube.h"
-#include "core/memory.h"
-#include "core/plugin.h"
-#include "core/vismap_film.h"
+#include "core/hemicube/hemicube.h"
+#include "core/plugin/plugin.h"
+#include "core/runtime/memory.h"
+#include "core/vismap/vismap_film.h"
 
 namespace pbrt {
 

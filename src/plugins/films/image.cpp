@@ -1,15 +1,15 @@
 // Film "image" (pbrt-v1/v2/v3) and, from the same source, "rgb" (pbrt-v4; the compile
 // definition PBRT_RGB_FILM picks it): filters the samples with the scene's PixelFilter
-// (core/filter.h) and writes an OpenEXR file (.exr), or a PNG (.png).
+// (core/plugin/filter.h) and writes an OpenEXR file (.exr), or a PNG (.png).
 // Parameters: see info() below (the table is the only source).
 #include <cmath>
 #include <limits>
 #include <mutex>
 
-#include "core/filter.h"
-#include "core/image_io.h"
-#include "core/memory.h"
-#include "core/plugin.h"
+#include "core/image/image_io.h"
+#include "core/plugin/filter.h"
+#include "core/plugin/plugin.h"
+#include "core/runtime/memory.h"
 
 #ifdef PBRT_RGB_FILM
 #define PBRT_IMAGE_FILM_NAME "rgb"

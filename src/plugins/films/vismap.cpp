@@ -1,10 +1,10 @@
 // Film "vismap": a run-length encoded visibility image, for image cameras such as the hemisphere
 // camera; one vismap file per frame (docs/formats.md). Each pixel is 1 when the mean of its
-// samples is >= 1/2. Implementation shared with "hemicube_vismap": core/vismap_film.h.
+// samples is >= 1/2. Implementation shared with "hemicube_vismap": core/vismap/vismap_film.h.
 // Parameters: see info() below (the table is the only source).
-#include "core/memory.h"
-#include "core/plugin.h"
-#include "core/vismap_film.h"
+#include "core/plugin/plugin.h"
+#include "core/runtime/memory.h"
+#include "core/vismap/vismap_film.h"
 
 namespace pbrt {
 

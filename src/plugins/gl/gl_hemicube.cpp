@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "core/hemicube.h"
+#include "core/hemicube/hemicube.h"
 
 namespace pbrt {
 

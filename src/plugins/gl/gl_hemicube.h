@@ -3,8 +3,8 @@
 //
 // Geometry is uploaded once per scene (world positions relative to the scene's centre, so that
 // float precision is spent near the geometry). Each face is drawn with the hemicube definition
-// of src/core/hemicube.h: view rows (sAxis, tAxis, -forward) of cubeFaceBasis in the frame's
-// axes and a 90-degree square frustum, so that NDC (x, y) = (sc, tc) and glReadPixels pixel
+// of src/core/hemicube/hemicube.h: view rows (sAxis, tAxis, -forward) of cubeFaceBasis in the
+// frame's axes and a 90-degree square frustum, so that NDC (x, y) = (sc, tc) and glReadPixels pixel
 // (i, j) (row 0 at the bottom) is texel (i, j). A fragment means "blocked": the target is
 // cleared to 0 and every triangle drawn with 1, with no depth test (visibility is binary, the
 // nearest occluder does not matter).
@@ -35,9 +35,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/hemicube.h"
-#include "core/mesh.h"
-#include "core/transform.h"
+#include "core/geometry/mesh.h"
+#include "core/geometry/transform.h"
+#include "core/hemicube/hemicube.h"
 #include "gl/gl_context.h"
 #include "gl/gl_util.h"
 

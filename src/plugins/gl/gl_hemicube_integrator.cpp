@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "core/hemicube.h"
-#include "core/scene.h"
-#include "core/stats.h"
+#include "core/hemicube/hemicube.h"
+#include "core/plugin/scene.h"
+#include "core/runtime/stats.h"
 
 namespace pbrt {
 

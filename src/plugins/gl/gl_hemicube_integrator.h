@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/plugin.h"
+#include "core/plugin/plugin.h"
 #include "gl/gl_context.h"
 #include "gl/gl_hemicube.h"
 

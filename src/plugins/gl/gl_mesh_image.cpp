@@ -9,7 +9,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/matrix.hpp>
 
-#include "core/camera_util.h"
+#include "core/plugin/camera_util.h"
 
 namespace pbrt {
 

@@ -5,10 +5,10 @@
 //
 // The view (PerspectiveView) is the perspective camera's (src/plugins/cameras/perspective.cpp):
 // a camera-space ray through raster position (x, y) has direction (sx tan(fov/2), sy tan(fov/2),
-// 1), with (sx, sy) = ScreenWindow::fromRaster(x, y) (src/core/camera_util.h): the screen window
-// spans [-1, 1] on the shorter image axis, raster y grows downwards, camera +z looks forward.
-// The projection maps that camera-space point to raster (x, y) exactly, so GL's sample at the
-// centre of pixel (i, j) is the ray through raster (i + 0.5, j + 0.5), and GL's
+// 1), with (sx, sy) = ScreenWindow::fromRaster(x, y) (src/core/plugin/camera_util.h): the screen
+// window spans [-1, 1] on the shorter image axis, raster y grows downwards, camera +z looks
+// forward. The projection maps that camera-space point to raster (x, y) exactly, so GL's sample at
+// the centre of pixel (i, j) is the ray through raster (i + 0.5, j + 0.5), and GL's
 // perspective-correct interpolation gives the colour at the ray's barycentric coordinates on the
 // nearest triangle. The projection also flips y, so GL's row 0 (its bottom row) is raster row 0
 // (the top of the image): the readback is already in raster order.
@@ -38,12 +38,12 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
-#include "core/error.h"
-#include "core/mesh.h"
-#include "core/params.h"
-#include "core/plugin.h"
-#include "core/scene_description.h"
-#include "core/transform.h"
+#include "core/geometry/mesh.h"
+#include "core/geometry/transform.h"
+#include "core/plugin/plugin.h"
+#include "core/runtime/error.h"
+#include "core/scene/params.h"
+#include "core/scene/scene_description.h"
 #include "gl/gl_context.h"
 #include "gl/gl_util.h"
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <mutex>
 
-#include "core/stats.h"
+#include "core/runtime/stats.h"
 #include "prt/vertex_radiance.h"
 #include "shading/shading_integrator.h"
 

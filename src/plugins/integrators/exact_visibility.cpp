@@ -10,12 +10,12 @@
 #include <mutex>
 
 #include "beam/beam_tracer.h"
-#include "core/hemicube.h"
-#include "core/memory.h"
-#include "core/parallel.h"
-#include "core/plugin.h"
-#include "core/scene.h"
-#include "core/stats.h"
+#include "core/hemicube/hemicube.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/scene.h"
+#include "core/runtime/memory.h"
+#include "core/runtime/parallel.h"
+#include "core/runtime/stats.h"
 
 namespace pbrt {
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <mutex>
 
-#include "core/stats.h"
+#include "core/runtime/stats.h"
 #include "gl/gl_context.h"
 #include "gl/gl_mesh_image.h"
 #include "prt/vertex_radiance.h"

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/plugin.h"
-#include "core/scene.h"
-#include "core/stats.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/scene.h"
+#include "core/runtime/stats.h"
 
 namespace pbrt {
 

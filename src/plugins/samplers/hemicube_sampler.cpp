@@ -7,8 +7,8 @@
 // Parameters: see info() below (the table is the only source).
 #include <algorithm>
 
-#include "core/hemicube.h"
-#include "core/plugin.h"
+#include "core/hemicube/hemicube.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

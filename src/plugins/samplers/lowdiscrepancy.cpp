@@ -1,12 +1,12 @@
 // The low-discrepancy sampler: padded, Owen-scrambled (0,2)-sequences in each pixel
-// (core/sampling.h), in 16x16-pixel blocks. One source, built as several modules: the compile
-// definitions PBRT_LD_SAMPLER_NAME and PBRT_LD_SAMPLER_PIXELSAMPLES pick the pbrt name it
+// (core/plugin/sampling.h), in 16x16-pixel blocks. One source, built as several modules: the
+// compile definitions PBRT_LD_SAMPLER_NAME and PBRT_LD_SAMPLER_PIXELSAMPLES pick the pbrt name it
 // answers to ("lowdiscrepancy" of pbrt-v1/v2, "halton", "sobol", "zsobol" of pbrt-v3/v4) and
 // that name's default sample count. Parameters: see info() below (the table is the only source).
 #include <string>
 
-#include "core/plugin.h"
-#include "core/sampling.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/sampling.h"
 
 #ifndef PBRT_LD_SAMPLER_NAME
 #define PBRT_LD_SAMPLER_NAME "lowdiscrepancy"

@@ -1,7 +1,7 @@
 // Sampler "random": independent uniform samples per pixel, in 16x16-pixel blocks.
 // Parameters: see info() below (the table is the only source).
-#include "core/plugin.h"
-#include "core/sampling.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/sampling.h"
 
 namespace pbrt {
 

@@ -1,7 +1,7 @@
 // Sampler "stratified": an xsamples x ysamples grid in each pixel, optionally jittered.
 // Parameters: see info() below (the table is the only source).
-#include "core/plugin.h"
-#include "core/sampling.h"
+#include "core/plugin/plugin.h"
+#include "core/plugin/sampling.h"
 
 namespace pbrt {
 

@@ -1,5 +1,5 @@
 // Test camera that requires a sampler providing "test-special" (compatibility-check tests).
-#include "core/plugin.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

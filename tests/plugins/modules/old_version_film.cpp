@@ -1,6 +1,6 @@
 // A module that claims to be built against another core version and ABI: the loader must
 // refuse it with both versions named, without calling anything else in it.
-#include "core/plugin.h"
+#include "core/plugin/plugin.h"
 
 namespace {
 const pbrt::PluginInfo& neverCalled() {

@@ -1,5 +1,5 @@
 // Test sampler providing "test-special": one sample at the centre of each pixel, one block.
-#include "core/plugin.h"
+#include "core/plugin/plugin.h"
 
 namespace pbrt {
 

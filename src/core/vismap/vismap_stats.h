@@ -1,0 +1,28 @@
+// Visible fractions of a vismap, from the exact texel weights of src/core/hemicube/hemicube.h. Each
+// texel counts with its value (vismapTexelValue): 0 or 1 in a binary map, its visible fraction in
+// a coverage map, whose fractions are thus the weighted sums of its coverage.
+//
+//   visible_fraction: solid-angle weighted, over the hemisphere (local frames, hemisphere
+//     images) or the whole sphere (global frames);
+//   cosine_weighted_visible_fraction: weighted by the clamped cosine about the frame's axis,
+//     normalized so an unoccluded frame gives 1. The axis is the view (+z) for hemicube frames,
+//     and the pole (+y, the up vector) for hemisphere images, whose camera looks around +y.
+#pragma once
+
+#include "core/vismap/vismap.h"
+
+namespace pbrt {
+
+struct VisibleFractions {
+    double visible = 0;         // solid-angle weighted
+    double cosineWeighted = 0;  // clamped-cosine weighted
+};
+
+VisibleFractions visibleFractions(const Vismap& map);
+// The exact fractions a coverage map records in its header (exact_visibility writes them) where
+// both are given; otherwise visibleFractions. For per-vertex values (ply, render): a coverage
+// map's cosine-weighted fraction summed from its texels carries the cosine's variation within
+// each texel, the header's does not.
+VisibleFractions recordedOrSummedFractions(const Vismap& map);
+
+}  // namespace pbrt
