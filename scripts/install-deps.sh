@@ -6,6 +6,8 @@ set -euo pipefail
 
 packages=(
   cmake ninja-build g++ pkg-config python3
+  # The Python vismap reader (python/pbrt_vismap.py) and its test.
+  python3-numpy
   libglm-dev libembree-dev libopenexr-dev libtbb-dev libassimp-dev libpng-dev
   libgtest-dev
   # GL plugins (src/plugins/gl): glad 2 generates the loader at build time; EGL and OSMesa
@@ -22,9 +24,9 @@ packages=(
   slurm-wlm munge
 )
 
-# The benchmarks' plots (bench/report.py) also need Debian's numpy and matplotlib.
+# The benchmarks' plots (bench/report.py) also need Debian's matplotlib.
 if [ "${1:-}" = "--bench" ]; then
-  packages+=(python3-numpy python3-matplotlib)
+  packages+=(python3-matplotlib)
 fi
 
 missing=()

@@ -7,7 +7,9 @@
 # OUTDIR (the film's relative file names land there). --resume makes a requeued or rerun task
 # continue where it stopped: frames whose files are complete and hold their frame are kept.
 # When the array is done, `pbrt-vismap verify OUTDIR` checks every shard and prints the frames
-# to rerun (docs/cluster.md). PBRT names the pbrt executable; by default `pbrt` on the PATH,
+# to rerun (docs/cluster.md). For a large sequence pass `--outfile NAME.vismaps`: every task
+# writes its chunks into the one bundle OUTDIR/NAME.vismaps (their ranges never overlap), and
+# `pbrt-vismap merge OUTDIR/NAME.vismaps FINAL.vismaps` gives the bundle one run writes. PBRT names the pbrt executable; by default `pbrt` on the PATH,
 # else build/bin/pbrt below the directory sbatch was run from (sbatch runs a copy of this
 # script, so its own location says nothing).
 #SBATCH --job-name=pbrt-sequence

@@ -61,6 +61,15 @@ set_tests_properties(cli_vismaps PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
 add_test(NAME cli_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_layers.py)
 set_tests_properties(cli_layers PROPERTIES TIMEOUT 60 LABELS cli ENVIRONMENT
   "PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# Debian's python3, where python3-numpy is installed (scripts/install-deps.sh), for the tests of
+# the Python reader; another python3 first on the PATH may lack numpy.
+find_program(PBRT_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT PBRT_DEBIAN_PYTHON)
+  set(PBRT_DEBIAN_PYTHON ${Python3_EXECUTABLE})
+endif()
+add_test(NAME cli_bundles COMMAND ${PBRT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bundles.py)
+set_tests_properties(cli_bundles PROPERTIES TIMEOUT 900 LABELS cli ENVIRONMENT
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_PRT=$<TARGET_FILE:pbrt-prt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 add_test(NAME cli_beams COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_beams.py)
 set_tests_properties(cli_beams PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

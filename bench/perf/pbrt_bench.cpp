@@ -5,7 +5,8 @@
 //   pbrt-bench software GEOMETRY.pbrt [--resolution R] [--global] [--frames N]
 //                       [--threads 1,2] [--repeat K] [--out DIR]
 //       The per-vertex pipeline (pbrt's sequence renderer, sampler, camera, visibility
-//       integrator, Embree accelerator; with the vismap film writing files and with film_noop)
+//       integrator, Embree accelerator; with the vismap film writing a file a frame, into a
+//       bundle, and with film_noop)
 //       against a bare loop that sends the same rays straight to Embree (occlusion streams,
 //       one face at a time) and against the way ambient-occlusion bakers commonly do it (one
 //       closest-hit query per ray, one vertex per task).
@@ -302,11 +303,16 @@ int software(const Args& args) {
 
     const std::string fullScene = (out / "full.pbrt").string();
     const std::string noopScene = (out / "noop.pbrt").string();
+    const std::string bundleScene = (out / "bundle.pbrt").string();
     std::ofstream(fullScene) << pipelineScene(geometryFile, resolution, global, false,
                                               (out / "maps" / "v.vismap").string(),
                                               static_cast<int>(frameCount));
     std::ofstream(noopScene) << pipelineScene(geometryFile, resolution, global, true, "",
                                               static_cast<int>(frameCount));
+    // The same maps into a bundle (a few chunk files) instead of a file a frame.
+    std::ofstream(bundleScene) << pipelineScene(geometryFile, resolution, global, false,
+                                                (out / "maps" / "v.vismaps").string(),
+                                                static_cast<int>(frameCount));
 
     // The geometry and frames, as the pipeline builds them.
     Diagnostics diagnostics;
@@ -329,8 +335,8 @@ int software(const Args& args) {
     std::vector<std::string> runs;
     for (int64_t threads : threadCounts) {
         setThreadCount(static_cast<int>(threads));
-        double full = 1e300, noop = 1e300, bare = 1e300, bareIncoherent = 1e300, ao = 1e300,
-               packets = 1e300;
+        double full = 1e300, noop = 1e300, bundle = 1e300, bare = 1e300, bareIncoherent = 1e300,
+               ao = 1e300, packets = 1e300;
         int64_t packetBlocked = 0;
         PipelineResult fullRun, noopRun;
         int64_t bareBlocked = 0, aoBlocked = 0;
@@ -342,6 +348,9 @@ int software(const Args& args) {
             if (p.seconds < full) full = p.seconds, fullRun = p;
             p = runPipeline(noopScene);
             if (p.seconds < noop) noop = p.seconds, noopRun = p;
+            std::filesystem::remove_all(out / "maps");
+            std::filesystem::create_directories(out / "maps");
+            bundle = std::min(bundle, runPipeline(bundleScene).seconds);
             Timer t;
             bareBlocked = bareLoop(embree, frames, faces, global, true);
             bare = std::min(bare, t.seconds());
@@ -361,6 +370,7 @@ int software(const Args& args) {
         run.add("rays", noopRun.rays);
         run.add("pipeline_seconds", full);
         run.add("pipeline_noop_seconds", noop);
+        run.add("pipeline_bundle_seconds", bundle);
         run.add("bare_seconds", bare);
         run.add("bare_incoherent_seconds", bareIncoherent);
         run.add("closest_hit_seconds", ao);

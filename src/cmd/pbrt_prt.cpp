@@ -21,6 +21,7 @@
 #include "cmd/cli_numbers.h"
 #include "core/image/image_io.h"
 #include "core/vismap/vismap.h"
+#include "core/vismap/vismap_source.h"
 #include "prt/haar.h"
 #include "prt/lighting.h"
 #include "prt/prt_file.h"
@@ -111,8 +112,12 @@ int transfer(const std::vector<std::string>& args) {
     std::vector<std::vector<float>> dense;
     std::vector<std::vector<std::pair<uint32_t, float>>> sparse;
     std::map<uint32_t, std::string> fileOf;
-    for (const std::string& path : maps) {
-        const pbrt::Vismap map = pbrt::readVismapFile(path);
+    std::vector<pbrt::VismapRef> refs;  // bundles expanded into their frames
+    for (const std::string& path : maps)
+        for (pbrt::VismapRef& r : pbrt::vismapRefs(path)) refs.push_back(std::move(r));
+    for (const pbrt::VismapRef& ref : refs) {
+        const std::string& path = ref.name;
+        const pbrt::Vismap map = ref.read();
         const int64_t index = map.header.frameIndex;
         if (index < 0 || index > 0xFFFFFFFFll)
             throw std::runtime_error(path + ": frame index " + std::to_string(index) +

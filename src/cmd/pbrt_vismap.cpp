@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include <map>
 #include "cmd/cli_numbers.h"
 #include "core/geometry/vertex_frames.h"
 #include "core/hemicube/hemicube.h"
@@ -47,6 +48,7 @@
 #include "core/scene/parser.h"
 #include "core/scene/shapes.h"
 #include "core/vismap/vismap.h"
+#include "core/vismap/vismap_source.h"
 #include "core/vismap/vismap_stats.h"
 
 namespace {
@@ -55,6 +57,10 @@ using pbrt::Vismap;
 using pbrt::VismapFrameType;
 
 constexpr const char* kUsage = R"(usage: pbrt-vismap COMMAND ...
+
+Every FILE may be a vismap file, a bundle (a directory such as bunny.vismaps, or one of its
+chunk files: every frame in it) or one frame of a bundle (BUNDLE:N); every BASE a sequence's
+per-frame files (base.ext -> base.<frame>.ext) or a bundle.
 
   info FILE...                  header, texel encoding (binary-rle or coverage-float), the exact
                                 fractions a coverage map records, sizes and per-face byte counts
@@ -68,7 +74,8 @@ constexpr const char* kUsage = R"(usage: pbrt-vismap COMMAND ...
                                 fractions); --json prints one object per line per file
   diff [--max-texels N] [--max-fraction-diff X] A B
                                 compares two vismaps, or the vismaps of two directories by
-                                name, texel value by texel value (a binary map is a coverage
+                                name (where either is a bundle: by frame index), texel value
+                                by texel value (a binary map is a coverage
                                 map of 0s and 1s; with a coverage map also the largest
                                 |difference| of a texel). In directories only vismap files (by
                                 their first bytes) are compared; one missing from either side
@@ -86,6 +93,16 @@ constexpr const char* kUsage = R"(usage: pbrt-vismap COMMAND ...
   render [--size WxH] [--up X Y Z] SCENE SHAPE BASE OUT.png
                                 a picture of that mesh coloured by cosine-weighted visible
                                 fraction (dark blue 0 ... yellow 1), seen from above (--up)
+
+  pack [--frames A:B] SOURCE... OUT.vismaps
+                                the vismaps of the sources (files, directories of them,
+                                bundles) as one bundle, in the chunks a run over frames [A, B)
+                                writes (default: the frames the sources hold)
+  merge [--frames A:B] BUNDLE... OUT.vismaps
+                                the bundles of a sequence's shards as the bundle one run writes,
+                                byte for byte (default range: the shards' chunks')
+  unpack BUNDLE OUTBASE         a bundle's frames as per-frame files OUTBASE -> base.<frame>.ext,
+                                the bytes a run with that filename writes
 
   verify MANIFEST-OR-DIR...     checks the shards of a sequence (pbrt --shard I/N --manifest):
                                 every shard there, every frame's files present with the size
@@ -145,9 +162,22 @@ int64_t fractionalTexels(const Vismap& m) {
     return n;
 }
 
+bool isDirectory(const std::string& path);
+
+// The maps of the command line's paths, bundles expanded into their frames.
+std::vector<pbrt::VismapRef> refsOf(const std::vector<std::string>& paths) {
+    std::vector<pbrt::VismapRef> refs;
+    for (const std::string& p : paths) {
+        if (!pbrt::isBundle(p) && isDirectory(p)) readBytes(p);  // "cannot read: it is a directory"
+        for (pbrt::VismapRef& r : pbrt::vismapRefs(p)) refs.push_back(std::move(r));
+    }
+    return refs;
+}
+
 int info(const std::vector<std::string>& files) {
-    for (const std::string& f : files) {
-        pbrt::VismapFileInfo i = pbrt::inspectVismap(readBytes(f), f);
+    for (const pbrt::VismapRef& ref : refsOf(files)) {
+        const std::string& f = ref.name;
+        pbrt::VismapFileInfo i = pbrt::inspectVismap(ref.bytes(), f);
         const pbrt::VismapHeader& h = i.header;
         std::cout << f << ":\n  version " << h.version << ", frame "
                   << vismapFrameTypeName(h.frameType) << ", " << h.width << "x" << h.height << " x "
@@ -186,7 +216,11 @@ pbrt::RGBImage faceImage(const Vismap& m, int face) {
 }
 
 int decode(const std::string& file, const std::string& prefix, int scale) {
-    Vismap m = pbrt::readVismapFile(file);
+    const std::vector<pbrt::VismapRef> refs = refsOf({file});
+    if (refs.size() != 1)
+        throw std::runtime_error("'" + file + "' holds " + std::to_string(refs.size()) +
+                                 " frames: name one as " + file + ":<frame>");
+    Vismap m = refs[0].read();
     if (m.header.frameType == VismapFrameType::Image) {
         pbrt::writeEXR(prefix + ".image.exr", faceImage(m, 0));
         pbrt::writePNG(prefix + ".image.png", faceImage(m, 0));
@@ -225,8 +259,9 @@ int decode(const std::string& file, const std::string& prefix, int scale) {
 }
 
 int stats(const std::vector<std::string>& files, bool json) {
-    for (const std::string& f : files) {
-        Vismap m = pbrt::readVismapFile(f);
+    for (const pbrt::VismapRef& ref : refsOf(files)) {
+        const std::string& f = ref.name;
+        Vismap m = ref.read();
         pbrt::VisibleFractions v = pbrt::visibleFractions(m);
         char buf[64];
         if (json) {
@@ -319,9 +354,11 @@ struct DiffTotals {
 
 // Compares one pair of files, adding to the totals; throws if either cannot be read or the two
 // are different kinds of map.
-void diffPair(const std::string& a, const std::string& b, const DiffTolerance& tolerance,
+void diffPair(const pbrt::VismapRef& ra, const pbrt::VismapRef& rb, const DiffTolerance& tolerance,
               DiffTotals& t) {
-    Vismap ma = pbrt::readVismapFile(a), mb = pbrt::readVismapFile(b);
+    const std::string& a = ra.name;
+    const std::string& b = rb.name;
+    Vismap ma = ra.read(), mb = rb.read();
     if (ma.header.frameType != mb.header.frameType || ma.header.width != mb.header.width ||
         ma.header.height != mb.header.height)
         throw std::runtime_error("'" + a + "' and '" + b +
@@ -411,28 +448,62 @@ int diff(const std::vector<std::string>& args) {
             paths.push_back(args[i]);
     }
     if (paths.size() != 2) throw Usage("diff needs two files or two directories");
-    // Two directories, or two files (a directory beside a file is read as a file and named as
-    // unreadable, as any other path that is not a vismap).
-    const bool directories = isDirectory(paths[0]) && isDirectory(paths[1]);
-    // Every vismap of either directory is compared with the file of the same name in the
-    // other; one without a file of that name there is missing, whichever side lacks it.
-    std::vector<std::pair<std::string, std::string>> pairs;
+    // Two directories of per-frame files are compared by name: every vismap of either is
+    // compared with the file of the same name in the other, and one without it there is
+    // missing, whichever side lacks it. Where either side is a bundle, maps are compared by
+    // frame index (a directory's files by the index in their headers). Two files (a directory
+    // beside a file is read as a file and named as unreadable, as any other path that is not a
+    // vismap) are one pair.
+    const bool bundles = pbrt::isBundle(paths[0]) || pbrt::isBundle(paths[1]);
+    const bool sets = bundles || (isDirectory(paths[0]) && isDirectory(paths[1]));
+    std::vector<std::pair<pbrt::VismapRef, pbrt::VismapRef>> pairs;
     std::vector<std::string> missingFromA, missingFromB;
-    if (directories) {
-        const std::vector<std::string> inA = vismapFileNames(paths[0]),
-                                       inB = vismapFileNames(paths[1]);
-        std::vector<std::string> names;
-        std::set_union(inA.begin(), inA.end(), inB.begin(), inB.end(), std::back_inserter(names));
-        for (const std::string& name : names) {
-            const std::string a = paths[0] + "/" + name, b = paths[1] + "/" + name;
-            const bool hasA = isRegularFile(a), hasB = isRegularFile(b);
-            if (hasA && hasB)
-                pairs.emplace_back(a, b);
+    if (sets) {
+        // Each side's maps by key: the file name, or "frame N".
+        auto keyed = [&](const std::string& path) {
+            std::map<std::string, pbrt::VismapRef> out;
+            std::vector<pbrt::VismapRef> refs;
+            if (pbrt::isBundle(path) || !isDirectory(path)) {
+                refs = pbrt::vismapRefs(path);
+            } else {
+                for (const std::string& name : vismapFileNames(path)) {
+                    pbrt::VismapRef r;
+                    r.name = r.file = path + "/" + name;
+                    refs.push_back(r);
+                }
+            }
+            for (pbrt::VismapRef& r : refs) {
+                std::string key = r.file.empty() ? r.name : r.file.substr(path.size() + 1);
+                if (bundles) {
+                    int64_t index = r.frame;
+                    if (index < 0) index = pbrt::inspectVismap(r.bytes(), r.name).header.frameIndex;
+                    char k[32];
+                    std::snprintf(k, sizeof k, "frame %012lld", static_cast<long long>(index));
+                    key = k;
+                }
+                out.emplace(key, std::move(r));
+            }
+            return out;
+        };
+        const auto inA = keyed(paths[0]), inB = keyed(paths[1]);
+        for (const auto& [key, ref] : inA) {
+            auto other = inB.find(key);
+            if (other == inB.end())
+                missingFromB.push_back(bundles ? ref.name : key);
             else
-                (hasA ? missingFromB : missingFromA).push_back(name);
+                pairs.emplace_back(ref, other->second);
         }
+        for (const auto& [key, ref] : inB)
+            if (!inA.count(key)) missingFromA.push_back(bundles ? ref.name : key);
     } else {
-        pairs.emplace_back(paths[0], paths[1]);
+        pbrt::VismapRef a, b;
+        a.name = a.file = paths[0];
+        b.name = b.file = paths[1];
+        const std::vector<pbrt::VismapRef> ra = pbrt::vismapRefs(paths[0]),
+                                           rb = pbrt::vismapRefs(paths[1]);
+        if (ra.size() == 1) a = ra[0];
+        if (rb.size() == 1) b = rb[0];
+        pairs.emplace_back(a, b);
     }
     DiffTotals t;
     int64_t unreadable = 0;
@@ -582,15 +653,16 @@ VertexResults loadVertexResults(const std::string& scenePath, int shape, const s
 
     r.fractions.resize(n);
     size_t missing = 0;
+    const pbrt::VismapSequence sequence(base);
     for (size_t v = 0; v < n; ++v) {
-        std::string path = pbrt::insertFileSuffix(base, "." + std::to_string(v));
-        struct stat st;
-        if (::stat(path.c_str(), &st) != 0) {
+        const std::optional<pbrt::VismapRef> ref = sequence.frame(static_cast<int64_t>(v));
+        if (!ref) {
             r.fractions[v] = {std::nan(""), std::nan("")};
             ++missing;
             continue;
         }
-        const Vismap map = pbrt::readVismapFile(path);
+        const std::string& path = ref->name;
+        const Vismap map = ref->read();
         // Fractions measured about other normals (another scene, shape or orientation than
         // this run's) would be shown on the wrong side of the surface.
         if (!frameUsesNormal(map.header, r.normals[v]))
@@ -602,7 +674,10 @@ VertexResults loadVertexResults(const std::string& scenePath, int shape, const s
                 "\"): the files are not this scene's sequence");
         r.fractions[v] = pbrt::recordedOrSummedFractions(map);
     }
-    if (missing == n) throw std::runtime_error("no vismap files " + base + " (base.<vertex>.ext)");
+    if (missing == n)
+        throw std::runtime_error(sequence.bundled()
+                                     ? "bundle " + base + " holds no frame of these vertices"
+                                     : "no vismap files " + base + " (base.<vertex>.ext)");
     if (missing > 0)
         std::cerr << "pbrt-vismap: warning: " << missing << " of " << n
                   << " vertices have no vismap (skipped by the sequence); shown grey\n";
@@ -830,6 +905,9 @@ int verify(const std::vector<std::string>& paths) {
     std::vector<int64_t> rerun;
     std::vector<int64_t> shardsToRerun;
     int64_t good = 0, skipped = 0;
+    // A bundle's chunk holds many frames: it is described and decoded once.
+    std::map<std::string, std::optional<pbrt::ManifestFile>> described;
+    std::map<std::string, std::pair<std::string, std::vector<int64_t>>> chunks;  // error, frames
     for (int64_t i = 0; i < count; ++i) {
         const size_t rerunBefore = rerun.size();
         struct MarkShard {
@@ -881,11 +959,35 @@ int verify(const std::vector<std::string>& paths) {
                 for (const pbrt::ManifestFile& file : mf->files) {
                     const fs::path path =
                         fs::path(file.path).is_absolute() ? fs::path(file.path) : dir / file.path;
-                    std::optional<pbrt::ManifestFile> now = pbrt::describeFile(path.string());
+                    auto seenFile = described.find(path.string());
+                    if (seenFile == described.end())
+                        seenFile =
+                            described.emplace(path.string(), pbrt::describeFile(path.string()))
+                                .first;
+                    const std::optional<pbrt::ManifestFile>& now = seenFile->second;
                     if (!now) {
                         why = "'" + path.string() + "' is missing";
                     } else if (now->bytes != file.bytes || now->hash != file.hash) {
                         why = "'" + path.string() + "' differs from the manifest (size or hash)";
+                    } else if (path.extension() == ".chunk") {
+                        auto c = chunks.find(path.string());
+                        if (c == chunks.end()) {
+                            std::pair<std::string, std::vector<int64_t>> read;
+                            try {
+                                for (const auto& entry :
+                                     pbrt::readBundleChunk(path.string()).entries)
+                                    read.second.push_back(entry.index);
+                            } catch (const std::exception& ex) {
+                                read.first = ex.what();
+                            }
+                            c = chunks.emplace(path.string(), std::move(read)).first;
+                        }
+                        if (!c->second.first.empty())
+                            why = c->second.first;
+                        else if (!std::binary_search(c->second.second.begin(),
+                                                     c->second.second.end(), f))
+                            why =
+                                "'" + path.string() + "' does not hold frame " + std::to_string(f);
                     } else if (path.extension() == ".vismap") {
                         try {
                             const pbrt::Vismap map = pbrt::readVismapFile(path.string());
@@ -929,6 +1031,121 @@ int verify(const std::vector<std::string>& paths) {
         if (!command.empty()) std::cout << "  " << command << "\n";
     }
     return 1;
+}
+
+// The frames [begin, end) of a --frames A:B option.
+std::pair<int64_t, int64_t> parseFramesOption(const std::string& text, const char* command) {
+    const size_t colon = text.find(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
+        throw Usage(std::string(command) + ": --frames needs A:B (the run's frames [A, B))");
+    const int64_t a = pbrt::parseCliInteger(text.substr(0, colon), "--frames A", 0,
+                                            std::numeric_limits<int64_t>::max() - 1);
+    const int64_t b = pbrt::parseCliInteger(text.substr(colon + 1), "--frames B", a + 1,
+                                            std::numeric_limits<int64_t>::max());
+    return {a, b};
+}
+
+// pack, merge: the maps of the sources (vismap files, directories of them, bundles) by frame
+// index, written as the bundle OUT in the chunks a single run over [begin, end) writes (by
+// default the sources' range: their chunks' for bundles, else their frames'). A frame given
+// twice must be the same bytes. One chunk is held at a time.
+int writeBundleFrom(const std::vector<std::string>& args, const char* command) {
+    namespace fs = std::filesystem;
+    std::optional<std::pair<int64_t, int64_t>> range;
+    std::vector<std::string> paths;
+    for (size_t i = 0; i < args.size(); ++i) {
+        if (args[i] == "--frames") {
+            if (i + 1 >= args.size()) throw Usage(std::string(command) + ": --frames needs A:B");
+            range = parseFramesOption(args[++i], command);
+        } else if (args[i].rfind("--", 0) == 0) {
+            throw Usage(std::string(command) + ": unknown option '" + args[i] + "'");
+        } else {
+            paths.push_back(args[i]);
+        }
+    }
+    if (paths.size() < 2) throw Usage(std::string(command) + " needs SOURCE... OUT.vismaps");
+    const std::string out = paths.back();
+    paths.pop_back();
+    if (!pbrt::isBundlePath(out))
+        throw Usage(std::string(command) + ": the bundle's name must end in .vismaps, not '" + out +
+                    "'");
+    std::error_code error;
+    if (fs::exists(out, error) && !(fs::is_directory(out, error) && fs::is_empty(out, error)))
+        throw std::runtime_error("'" + out + "' exists: " + command +
+                                 " writes a new bundle (remove it, or name another)");
+    std::map<int64_t, pbrt::VismapRef> frames;
+    int64_t low = std::numeric_limits<int64_t>::max(), high = std::numeric_limits<int64_t>::min();
+    for (const std::string& p : paths) {
+        std::vector<pbrt::VismapRef> refs;
+        if (pbrt::isBundle(p)) {
+            refs = pbrt::vismapRefs(p);
+            if (!refs.empty())
+                for (const pbrt::BundleChunk& c : refs.front().bundle->chunks()) {
+                    low = std::min(low, c.begin);
+                    high = std::max(high, c.end);
+                }
+        } else if (isDirectory(p)) {
+            for (const std::string& name : vismapFileNames(p)) {
+                pbrt::VismapRef r;
+                r.name = r.file = p + "/" + name;
+                refs.push_back(r);
+            }
+        } else {
+            refs = pbrt::vismapRefs(p);
+        }
+        for (pbrt::VismapRef& r : refs) {
+            const int64_t index =
+                r.frame >= 0 ? r.frame : pbrt::inspectVismap(r.bytes(), r.name).header.frameIndex;
+            if (!r.bundle) {
+                low = std::min(low, index);
+                high = std::max(high, index + 1);
+            }
+            auto it = frames.find(index);
+            if (it == frames.end())
+                frames.emplace(index, std::move(r));
+            else if (it->second.bytes() != r.bytes())
+                throw std::runtime_error("frame " + std::to_string(index) + " differs between " +
+                                         it->second.name + " and " + r.name);
+        }
+    }
+    if (frames.empty())
+        throw std::runtime_error(std::string(command) + ": no vismap in the sources");
+    const auto [begin, end] = range ? *range : std::make_pair(low, high);
+    if (frames.begin()->first < begin || frames.rbegin()->first >= end)
+        throw std::runtime_error("frames " + std::to_string(frames.begin()->first) + " to " +
+                                 std::to_string(frames.rbegin()->first) +
+                                 " reach outside --frames " + std::to_string(begin) + ":" +
+                                 std::to_string(end));
+    int64_t chunks = 0;
+    for (const auto& [b, e] : pbrt::bundleChunkRanges(begin, end)) {
+        std::vector<pbrt::BundleFrame> chunk;
+        for (auto it = frames.lower_bound(b); it != frames.end() && it->first < e; ++it)
+            chunk.push_back({it->first, it->second.bytes()});
+        if (chunk.empty()) continue;
+        pbrt::writeBundleChunk(out, b, e, chunk);
+        ++chunks;
+    }
+    std::cout << command << ": " << frames.size() << " frame(s) in " << chunks << " chunk(s) of "
+              << out << " (frames " << begin << " to " << end - 1 << ")\n";
+    return 0;
+}
+
+// unpack: a bundle's frames as the per-frame files base.<frame>.ext, the bytes a run writes.
+int unpack(const std::string& bundle, const std::string& base) {
+    if (!pbrt::isBundle(bundle)) throw std::runtime_error("'" + bundle + "' is not a bundle");
+    if (pbrt::isBundlePath(base))
+        throw Usage(
+            "unpack: OUTBASE names per-frame files (base.ext -> base.<frame>.ext), not a "
+            "bundle");
+    int64_t n = 0;
+    for (const pbrt::VismapRef& r : pbrt::vismapRefs(bundle)) {
+        const std::string path = pbrt::insertFileSuffix(base, "." + std::to_string(r.frame));
+        pbrt::writeFileAtomically(path, r.bytes());
+        ++n;
+    }
+    std::cout << "unpack: " << n << " frame(s) of " << bundle << " as " << base
+              << " (base.<frame>.ext)\n";
+    return 0;
 }
 
 int run(const std::vector<std::string>& a) {
@@ -998,6 +1215,11 @@ int run(const std::vector<std::string>& a) {
         const int shape = static_cast<int>(pbrt::parseCliInteger(positional[1], "render: SHAPE", 0,
                                                                  std::numeric_limits<int>::max()));
         return render(positional[0], shape, positional[2], positional[3], width, height, up);
+    }
+    if (cmd == "pack" || cmd == "merge") return writeBundleFrom(rest, cmd.c_str());
+    if (cmd == "unpack") {
+        if (rest.size() != 2) throw Usage("unpack needs BUNDLE OUTBASE");
+        return unpack(rest[0], rest[1]);
     }
     if (cmd == "ply") {
         if (rest.size() != 4) throw Usage("ply needs SCENE SHAPE BASE OUT.ply");

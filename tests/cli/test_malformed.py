@@ -119,7 +119,7 @@ SCENES = {
     "plugin_name_absolute_path.pbrt": (5, "is not a valid plugin name"),
     # An empty name is taken as no Sampler directive at all (the default, stratified), which
     # the hemicube camera then refuses.
-    "plugin_name_empty.pbrt": (5, "sampler 'stratified' does not"),
+    "plugin_name_empty.pbrt": (4, "a sampler name must not be empty"),
     "plugin_name_relative_path.pbrt": (2, "is not a valid plugin name"),
     "plugins_incompatible.pbrt": (2, "needs a camera that provides 'hemicube-rays'"),
     "plymesh_directory.pbrt": (7, "cannot read PLY file"),

@@ -310,7 +310,8 @@ TEST(LoaderHemicube, ConflictsSayWhatToUse) {
                      "but camera 'perspective' does not; use Camera \"hemicube_camera\""),
               std::string::npos)
         << e;
-    e = loadError("Camera \"hemicube_camera\"\nFilm \"hemicube_vismap\"\n" + world);
+    e = loadError("Camera \"hemicube_camera\"\nSampler \"stratified\"\nFilm \"hemicube_vismap\"\n" +
+                  world);
     EXPECT_NE(e.find("camera 'hemicube_camera' needs a sampler that provides 'hemicube-faces', "
                      "but sampler 'stratified' does not; use Sampler \"hemicube_sampler\""),
               std::string::npos)

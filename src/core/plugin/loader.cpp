@@ -90,6 +90,11 @@ ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category, Plugi
                        const PluginSpec* specOverride = nullptr,
                        const char* defaultName = nullptr) {
     const PluginSpec& spec = specOverride ? *specOverride : specOf(d, category);
+    if (spec.name.empty() && spec.location.valid())
+        throwSceneError(spec.location, std::string("a ") + categoryNoun(category) +
+                                           " name must not be empty: name one, or leave the " +
+                                           categoryDirective(category) +
+                                           " directive out for the default");
     ResolvedPlugin r;
     r.category = category;
     r.spec = spec.given() ? &spec : nullptr;
@@ -418,13 +423,13 @@ LoadedScene loadScene(const SceneDescription& d, PluginRegistry& registry, Diagn
 
     const ResolvedPlugin integrator = out.resolved[3];
     const PluginInfo& integratorInfo = *integrator.module->info;
-    if (integratorInfo.providesCapability(Capability::WholeFaces)) {
-        if (d.sampler.given())
-            warnUnusedSampler(out.resolved[1], integrator, diag);
-        else  // a sampler the hemicube cameras accept, never asked for a block
-            out.resolved[1] = resolve(d, PluginCategory::Sampler, registry, diag, false, nullptr,
-                                      "hemicube_sampler");
-    }
+    // A hemicube camera's default sampler is the hemicube sampler (the one it works with).
+    if (!d.sampler.given() &&
+        out.resolved[2].module->info->providesCapability(Capability::HemicubeRays))
+        out.resolved[1] =
+            resolve(d, PluginCategory::Sampler, registry, diag, false, nullptr, "hemicube_sampler");
+    if (integratorInfo.providesCapability(Capability::WholeFaces) && d.sampler.given())
+        warnUnusedSampler(out.resolved[1], integrator, diag);
     // An integrator with the seed's output settings and film_noop: the frames are written by a
     // hemicube_vismap film made from the integrator's settings (film_noop's own parameters are
     // still checked: each is refused, naming the integrator's).

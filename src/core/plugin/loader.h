@@ -4,7 +4,8 @@
 // this build does not implement to a stand-in with a warning, checks every parameter against
 // the plugin's table (wrong type and missing required ones are errors, unknown ones warnings),
 // checks that the chosen plugins can work together (each conflict in one sentence that says
-// what to use instead), and only then creates them. A whole-face integrator (one that hands the
+// what to use instead), and only then creates them. A hemicube camera's default sampler is
+// hemicube_sampler. A whole-face integrator (one that hands the
 // film beam samples) uses no sampler; with film_noop, one with the seed's output settings has
 // its frames written by a hemicube_vismap film made from those settings. Only the modules the scene
 // needs are opened.

@@ -2,7 +2,11 @@
 
 #include "core/image/image_io.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -138,6 +142,22 @@ std::string PluginParams::getOutputPath(std::string_view name) const {
 }
 
 std::string PluginParams::getVismapOutputPath(std::string_view name) const {
+    // A bundle (a name ending in .vismaps) is a directory of chunk files: one that exists is
+    // written into, if it can be.
+    const std::string bundle = ".vismaps";
+    const std::string written = getString(name);
+    std::error_code error;
+    if (written.size() > bundle.size() &&
+        written.compare(written.size() - bundle.size(), bundle.size(), bundle) == 0 &&
+        std::filesystem::exists(written, error)) {
+        if (!std::filesystem::is_directory(written, error))
+            fail(name, "cannot write the bundle '" + written +
+                           "': it exists and is not a directory (a bundle is a directory of "
+                           "chunk files)");
+        if (access(written.c_str(), W_OK | X_OK) != 0)
+            fail(name, "cannot write the bundle '" + written + "': " + std::strerror(errno));
+        return written;
+    }
     const std::string path = getOutputPath(name);
     const std::string problem = vismapExtensionProblem(path);
     if (!problem.empty()) fail(name, "cannot write '" + path + "': " + problem);

@@ -42,21 +42,6 @@ uint32_t getU32(const std::string& s, size_t at) {
     return v;
 }
 
-std::string readAll(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw VismapError(path, VismapError::kNoOffset,
-                          std::string("cannot open: ") + std::strerror(errno));
-    std::string bytes;
-    char buffer[1 << 16];
-    while (in.read(buffer, sizeof buffer) || in.gcount() > 0)
-        bytes.append(buffer, static_cast<size_t>(in.gcount()));
-    if (in.bad())
-        throw VismapError(path, VismapError::kNoOffset,
-                          std::string("cannot read: ") + std::strerror(errno));
-    return bytes;
-}
-
 }  // namespace
 
 std::string entryBytes(const BundleChunk& chunk, const BundleChunk::Entry& entry) {
@@ -173,7 +158,7 @@ BundleChunk decodeBundleChunk(const std::string& bytes, const std::string& name)
 }
 
 BundleChunk readBundleChunk(const std::string& path, std::vector<BundleFrame>* frames) {
-    const std::string bytes = readAll(path);
+    const std::string bytes = readVismapBytes(path);
     BundleChunk chunk = decodeBundleChunk(bytes, path);
     if (frames) {
         frames->clear();
@@ -183,25 +168,38 @@ BundleChunk readBundleChunk(const std::string& path, std::vector<BundleFrame>* f
     return chunk;
 }
 
-BundleReader::BundleReader(const std::string& directory) : directory_(directory) {
+BundleReader::BundleReader(const std::string& path, bool skipDamaged) : directory_(path) {
     std::error_code error;
-    if (!fs::is_directory(directory, error))
-        throw VismapError(directory, VismapError::kNoOffset,
-                          "not a vismap bundle (a directory of frames-*.chunk files)");
-    std::vector<std::string> names;
-    for (const fs::directory_entry& entry : fs::directory_iterator(directory, error))
-        if (parseBundleChunkName(entry.path().filename().string()))
-            names.push_back(entry.path().filename().string());
-    if (error)
-        throw VismapError(directory, VismapError::kNoOffset, "cannot list: " + error.message());
-    std::sort(names.begin(), names.end());
-    for (const std::string& name : names) {
-        BundleChunk chunk = readBundleChunk((fs::path(directory) / name).string());
-        const auto range = *parseBundleChunkName(name);
-        if (range.first != chunk.begin || range.second != chunk.end)
-            throw VismapError(chunk.path, 16,
-                              "bundle chunk holds frames [" + std::to_string(chunk.begin) + ", " +
-                                  std::to_string(chunk.end) + "), not the range its name says");
+    std::vector<std::string> paths;
+    if (fs::is_regular_file(path, error)) {
+        paths.push_back(path);  // one chunk file
+    } else if (fs::is_directory(path, error)) {
+        for (const fs::directory_entry& entry : fs::directory_iterator(path, error))
+            if (parseBundleChunkName(entry.path().filename().string()))
+                paths.push_back(entry.path().string());
+        if (error)
+            throw VismapError(path, VismapError::kNoOffset, "cannot list: " + error.message());
+    } else {
+        throw VismapError(path, VismapError::kNoOffset,
+                          "no such vismap bundle (a directory of frames-*.chunk files)");
+    }
+    std::sort(paths.begin(), paths.end());
+    for (const std::string& chunkPath : paths) {
+        const auto named = parseBundleChunkName(fs::path(chunkPath).filename().string());
+        BundleChunk chunk;
+        try {
+            chunk = readBundleChunk(chunkPath);
+            const auto range = named ? *named : std::make_pair(chunk.begin, chunk.end);
+            if (range.first != chunk.begin || range.second != chunk.end)
+                throw VismapError(chunk.path, 16,
+                                  "bundle chunk holds frames [" + std::to_string(chunk.begin) +
+                                      ", " + std::to_string(chunk.end) +
+                                      "), not the range its name says");
+        } catch (const VismapError&) {
+            if (!skipDamaged || !named) throw;
+            damaged_.push_back({chunkPath, named->first, named->second});
+            continue;
+        }
         const size_t c = chunks_.size();
         for (size_t k = 0; k < chunk.entries.size(); ++k) {
             const int64_t index = chunk.entries[k].index;
@@ -283,7 +281,7 @@ const BundleReader* BundleWriter::existing() const {
     std::call_once(scanned_, [&] {
         std::error_code error;
         if (fs::is_directory(directory_, error))
-            existing_ = std::make_unique<BundleReader>(directory_);
+            existing_ = std::make_unique<BundleReader>(directory_, /*skipDamaged=*/true);
     });
     return existing_.get();
 }
@@ -331,23 +329,30 @@ std::string BundleWriter::writeChunk(Pending& p) {
     writeBundleChunk(directory_, p.begin, p.end, frames);
     written_.emplace_back(p.begin, p.end);
     const std::string path = (fs::path(directory_) / bundleChunkName(p.begin, p.end)).string();
-    // Chunks of other ranges that this run's chunks now cover are superseded.
+    // Chunks of other ranges (or damaged ones) that this run's chunks now cover are superseded.
     if (const BundleReader* reader = existing()) {
-        for (const BundleChunk& c : reader->chunks()) {
-            if (c.path == path) continue;
-            int64_t covered = c.begin;
+        auto covered = [&](int64_t begin, int64_t end) {
             bool progress = true;
-            while (covered < c.end && progress) {
+            while (begin < end && progress) {
                 progress = false;
                 for (const auto& w : written_)
-                    if (w.first <= covered && covered < w.second) {
-                        covered = w.second;
+                    if (w.first <= begin && begin < w.second) {
+                        begin = w.second;
                         progress = true;
                     }
             }
-            std::error_code error;
-            if (covered >= c.end) fs::remove(c.path, error);
-        }
+            return begin >= end;
+        };
+        // A chunk of the same name as one this run wrote is that chunk, rewritten.
+        auto rewritten = [&](int64_t begin, int64_t end) {
+            return std::find(written_.begin(), written_.end(), std::make_pair(begin, end)) !=
+                   written_.end();
+        };
+        std::error_code error;
+        for (const BundleChunk& c : reader->chunks())
+            if (!rewritten(c.begin, c.end) && covered(c.begin, c.end)) fs::remove(c.path, error);
+        for (const BundleReader::Damaged& d : reader->damaged())
+            if (!rewritten(d.begin, d.end) && covered(d.begin, d.end)) fs::remove(d.path, error);
     }
     return path;
 }

@@ -71,7 +71,17 @@ BundleChunk readBundleChunk(const std::string& path, std::vector<BundleFrame>* f
 // frames they share are identical; the first chunk in name order is then used.
 class BundleReader {
   public:
-    explicit BundleReader(const std::string& directory);
+    // A bundle directory, or one chunk file. Throws VismapError for a path that is neither,
+    // and for any chunk that is not whole and valid.
+    // With `skipDamaged` (a resume's scan), a chunk that is not whole and valid is listed in
+    // damaged() and its frames count as missing, instead.
+    explicit BundleReader(const std::string& path, bool skipDamaged = false);
+    // The damaged chunks skipped: path and the range their names say.
+    struct Damaged {
+        std::string path;
+        int64_t begin, end;
+    };
+    const std::vector<Damaged>& damaged() const { return damaged_; }
     const std::string& directory() const { return directory_; }
     const std::vector<BundleChunk>& chunks() const { return chunks_; }
     // The frame indices the bundle holds, ascending.
@@ -86,6 +96,7 @@ class BundleReader {
   private:
     std::string directory_;
     std::vector<BundleChunk> chunks_;
+    std::vector<Damaged> damaged_;
     std::map<int64_t, std::pair<size_t, size_t>> where_;  // index -> (chunk, entry)
 };
 

@@ -723,6 +723,10 @@ void writeVismapFile(const std::string& path, const Vismap& map) {
 }
 
 Vismap readVismapFile(const std::string& path) {
+    return decodeVismap(readVismapBytes(path), path);
+}
+
+std::string readVismapBytes(const std::string& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
         throw VismapError(path, VismapError::kNoOffset, "cannot read: it is a directory");
@@ -737,7 +741,7 @@ Vismap readVismapFile(const std::string& path) {
     if (in.bad())
         throw VismapError(path, VismapError::kNoOffset,
                           std::string("cannot read: ") + std::strerror(errno));
-    return decodeVismap(bytes, path);
+    return bytes;
 }
 
 uint32_t crc32Ieee(const void* data, size_t size, uint32_t crc) {

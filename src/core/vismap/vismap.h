@@ -220,6 +220,9 @@ Vismap decodeVismap(const std::string& bytes, const std::string& nameForMessages
 void writeVismapFile(const std::string& path, const Vismap& map);
 // Reads and decodes; throws VismapError naming the file.
 Vismap readVismapFile(const std::string& path);
+// A file's bytes (a vismap's, or a bundle chunk's); VismapError naming the path if it cannot be
+// read (a directory is refused rather than read as an empty file).
+std::string readVismapBytes(const std::string& path);
 
 // For --resume: whether `path` is a whole, valid vismap (its CRC checks) of the given frame
 // type, size (per face) and texel encoding for frame `frameIndex` placed at `cameraToWorld` (the

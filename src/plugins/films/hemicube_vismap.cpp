@@ -20,7 +20,9 @@ class HemicubeVismapFilm final : public VismapFilm {
             "Run-length encoded visibility for each hemicube face; one file a frame, binary, or "
             "coverage with exact_visibility.",
             {{"string", "filename", "hemicube.vismap",
-              "output path; a sequence writes base.<frame>.ext"},
+              "output path; a sequence writes base.<frame>.ext, or, for a name ending in "
+              ".vismaps, a bundle: a directory of chunk files of up to 1024 frames each "
+              "(docs/formats.md)"},
              {"integer", "xresolution", "32", "texels per face side (even)"},
              {"integer", "yresolution", "32", "must equal xresolution"}},
             {Capability::CubeFaces, Capability::VismapOutput, Capability::BeamSamples},

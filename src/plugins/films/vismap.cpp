@@ -16,7 +16,9 @@ class ImageVismapFilm final : public VismapFilm {
             "vismap",
             "A run-length encoded visibility image; one file a frame.",
             {{"string", "filename", "image.vismap",
-              "output path; a sequence writes base.<frame>.ext"},
+              "output path; a sequence writes base.<frame>.ext, or, for a name ending in "
+              ".vismaps, a bundle: a directory of chunk files of up to 1024 frames each "
+              "(docs/formats.md)"},
              {"integer", "xresolution", "64", "image width"},
              {"integer", "yresolution", "32", "image height"}},
             {Capability::ImageOutput, Capability::VismapOutput},
