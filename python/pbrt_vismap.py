@@ -96,8 +96,8 @@ def _coverage_face(data, at, end, count, name):
     return np.repeat(np.array(values, dtype=np.float32), np.array(lengths, dtype=np.int64))
 
 
-def read_vismap(data, name="vismap"):
-    """One vismap file's bytes -> (header dict, texels array faces x H x W)."""
+def _parse(data, name):
+    """Checks a vismap file's bytes: -> (header dict, [(offset, length) of each face stream])."""
     data = memoryview(data)
     if len(data) < 124 or bytes(data[:8]) != MAGIC:
         raise VismapError(name, 0, "not a vismap (bad magic or too short)")
@@ -115,21 +115,19 @@ def read_vismap(data, name="vismap"):
         raise VismapError(name, 24, "frame type %d with %d faces" % (frame_type, faces))
     if flags & 0xFFFF:
         raise VismapError(name, 12, "reserved flags set")
-    position = struct.unpack_from("<3d", data, 48)
-    view = struct.unpack_from("<3d", data, 72)
-    up = struct.unpack_from("<3d", data, 96)
     header = {"version": version, "frame_type": FRAME_TYPES[frame_type], "width": width,
-              "height": height, "faces": faces, "frame_index": frame, "position": position,
-              "view": view, "up": up, "texel_encoding":
-                  "binary-rle" if encoding == BINARY else "coverage-float",
+              "height": height, "faces": faces, "frame_index": frame,
+              "position": struct.unpack_from("<3d", data, 48),
+              "view": struct.unpack_from("<3d", data, 72),
+              "up": struct.unpack_from("<3d", data, 96),
+              "texel_encoding": "binary-rle" if encoding == BINARY else "coverage-float",
               "exact_visible": float("nan"), "exact_cosine_weighted": float("nan")}
     at = 120
     if version == 2:
         header["exact_visible"], header["exact_cosine_weighted"] = struct.unpack_from(
             "<2d", data, 120)
         at = 136
-    count = width * height
-    out = np.empty((faces, height, width), dtype=np.uint8 if encoding == BINARY else np.float32)
+    streams = []
     for f in range(faces):
         if at + 4 > len(data) - 4:
             raise VismapError(name, at, "truncated before face %d" % f)
@@ -137,16 +135,99 @@ def read_vismap(data, name="vismap"):
         at += 4
         if at + n > len(data) - 4:
             raise VismapError(name, at, "face %d runs past the end" % f)
-        decode = _binary_face if encoding == BINARY else _coverage_face
-        out[f] = decode(data, at, at + n, count, name).reshape(height, width)
+        streams.append((at, n))
         at += n
     if at != len(data) - 4:
         raise VismapError(name, at, "bytes after the last face")
+    return header, streams
+
+
+def read_vismap(data, name="vismap"):
+    """One vismap file's bytes -> (header dict, texels array faces x H x W)."""
+    header, streams = _parse(data, name)
+    data = memoryview(data)
+    w, h = header["width"], header["height"]
+    binary = header["texel_encoding"] == "binary-rle"
+    out = np.empty((header["faces"], h, w), dtype=np.uint8 if binary else np.float32)
+    for f, (at, n) in enumerate(streams):
+        decode = _binary_face if binary else _coverage_face
+        out[f] = decode(data, at, at + n, w * h, name).reshape(h, w)
     return header, out
 
 
+def _binary_frames(items, count):
+    """Many binary frames at once: items [(bytes, [(offset, length)] per face, name, buffer,
+    offset in it)], each face `count` texels -> uint8 array (frames * faces * count,)."""
+    buffers, groups = {}, []
+    for data, streams, _, base, offset in items:
+        key = id(base)
+        if key not in buffers:
+            buffers[key] = (np.frombuffer(base, dtype=np.uint8), [], [])
+            groups.append(key)
+        _, starts_list, lengths_list = buffers[key]
+        for at, n in streams:
+            starts_list.append(offset + at)
+            lengths_list.append(n)
+    streams = [(buffers[key][0], np.array(buffers[key][1], dtype=np.int64),
+                np.array(buffers[key][2], dtype=np.int64)) for key in groups]
+
+    def fail(reason):  # re-decoded one by one, to name the frame and the byte offset
+        for data, face_streams, name, _, _ in items:
+            for at, n in face_streams:
+                _binary_face(memoryview(data), at, at + n, count, name)
+        raise VismapError(items[0][2], None, reason)
+
+    return _binary_streams(streams, count, fail)
+
+
+def _binary_streams(streams, count, fail):
+    """The texels of binary face streams [(buffer, starts, lengths)] (each face `count`
+    texels), decoded together with numpy (varints, run checks and all), for speed; fail(reason)
+    is called on anything invalid."""
+    parts, face_bytes = [], []
+    for buf, st, ln in streams:
+        out_start = np.cumsum(ln) - ln
+        parts.append(buf[np.arange(int(ln.sum())) + np.repeat(st - out_start, ln)])
+        face_bytes.append(ln)
+    arr = np.concatenate(parts) if parts else np.zeros(0, np.uint8)
+    face_bytes = np.concatenate(face_bytes) if face_bytes else np.zeros(0, np.int64)
+    face_end = np.cumsum(face_bytes)
+    face_start = face_end - face_bytes
+
+    if np.any(face_bytes == 0):
+        fail("an empty face stream")
+    last = arr < 0x80
+    if not np.all(last[face_end - 1]):
+        fail("a face stream ends inside a varint")
+    ends = np.flatnonzero(last)
+    starts = np.r_[0, ends[:-1] + 1]
+    lengths = ends - starts + 1
+    if lengths.max(initial=1) > 5 or np.any(arr[ends[lengths > 1]] == 0):
+        fail("a varint longer than 5 bytes or not minimal")
+    group = np.repeat(np.arange(len(ends)), lengths)
+    shift = (7 * (np.arange(len(arr)) - starts[group])).astype(np.uint64)
+    runs = np.add.reduceat((arr & 0x7F).astype(np.uint64) << shift, starts)
+    if np.any(runs >= 1 << 32):
+        fail("a varint above 32 bits")
+    first_run = np.searchsorted(ends, face_start)
+    run_face = np.searchsorted(face_start, starts, side="right") - 1
+    index_in_face = np.arange(len(runs)) - first_run[run_face]
+    if np.any((runs == 0) & (index_in_face > 0)):
+        fail("an empty run after the first")
+    if np.any(np.add.reduceat(runs, first_run) != count):
+        fail("a face's runs do not sum to its texels")
+    # Texels from the runs without expanding each run: +1 where a run of 1s starts, -1 where
+    # it ends, summed along (runs alternate 1s, 0s from each face's start).
+    position = np.cumsum(runs.astype(np.int64)) - runs.astype(np.int64)
+    ones = (index_in_face % 2 == 0) & (runs > 0)  # empty runs would repeat an edge
+    edges = np.zeros(len(face_bytes) * count + 1, np.int8)
+    edges[position[ones]] += 1
+    edges[(position + runs.astype(np.int64))[ones]] -= 1
+    return np.cumsum(edges[:-1], dtype=np.int8).view(np.uint8)
+
+
 def _read_chunk(path):
-    """A bundle chunk file -> [(frame index, vismap bytes)]."""
+    """A bundle chunk file -> [(frame index, vismap bytes (a view), the chunk's bytes, offset)]."""
     with open(path, "rb") as f:
         data = f.read()
     if len(data) < 36 or data[:8] != CHUNK_MAGIC:
@@ -161,8 +242,79 @@ def _read_chunk(path):
         index, offset, size = struct.unpack_from("<qQQ", data, 32 + 24 * k)
         if not begin <= index < end or offset + size > len(data) - 4:
             raise VismapError(path, 32 + 24 * k, "bundle chunk index entry %d out of range" % k)
-        frames.append((index, data[offset:offset + size]))
+        frames.append((index, memoryview(data)[offset:offset + size], data, offset))
     return frames
+
+
+def _chunk_binary(path):
+    """A chunk's frames decoded at once, when all are binary maps of one shape: -> (headers as
+    arrays, texels (frames, faces, H, W)); None for anything else (the caller then reads the
+    frames one by one, which also names a bad one exactly)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if len(data) < 36 or data[:8] != CHUNK_MAGIC:
+        return None
+    if zlib.crc32(memoryview(data)[:-4]) != struct.unpack_from("<I", data, len(data) - 4)[0]:
+        return None
+    version, count, begin, end = struct.unpack_from("<IIqq", data, 8)
+    if version != 1 or count == 0 or 32 + 24 * count > len(data) - 4:
+        return None
+    buf = np.frombuffer(data, dtype=np.uint8)
+    index = np.frombuffer(data, dtype=np.dtype([("i", "<i8"), ("o", "<u8"), ("s", "<u8")]),
+                          count=count, offset=32)
+    off, size = index["o"].astype(np.int64), index["s"].astype(np.int64)
+    if np.any(index["i"] < begin) or np.any(index["i"] >= end) or \
+            np.any(np.diff(index["i"]) <= 0) or np.any(size < 124) or \
+            np.any(off + size > len(data) - 4):
+        return None
+
+    def field(at, n):
+        return buf[(off + at)[:, None] + np.arange(n)]
+
+    def u32(at):
+        return field(at, 4).view("<u4")[:, 0].astype(np.int64)
+
+    if np.any(field(0, 8) != np.frombuffer(MAGIC, np.uint8)):
+        return None
+    if np.any(u32(8) != 1) or np.any(field(16, 8).view("<u8")[:, 0].astype(np.int64) != size):
+        return None
+    kind = field(24, 4)
+    frame_type, encoding = kind[:, 0], kind[:, 3]
+    width, height, faces = u32(28), u32(32), u32(36)
+    if np.any(encoding != BINARY) or np.any(u32(12) & 0xFFFF) or \
+            len(set(frame_type)) != 1 or len(set(width)) != 1 or len(set(height)) != 1 or \
+            FACE_COUNTS.get(int(frame_type[0])) != int(faces[0]) or np.any(faces != faces[0]):
+        return None
+    mv = memoryview(data)
+    for o, n in zip(off.tolist(), size.tolist()):
+        if zlib.crc32(mv[o:o + n - 4]) != struct.unpack_from("<I", data, o + n - 4)[0]:
+            return None
+    at = off + 120
+    starts, lengths = [], []
+    for _ in range(int(faces[0])):
+        if np.any(at + 4 > off + size - 4):
+            return None
+        n = buf[at[:, None] + np.arange(4)].view("<u4")[:, 0].astype(np.int64)
+        starts.append(at + 4)
+        lengths.append(n)
+        at = at + 4 + n
+    if np.any(at != off + size - 4):
+        return None
+    # Face streams in file order: frame by frame, face by face.
+    st = np.stack(starts, 1).ravel()
+    ln = np.stack(lengths, 1).ravel()
+    w, h, nf = int(width[0]), int(height[0]), int(faces[0])
+
+    def fail(reason):
+        raise VismapError(path, None, reason)
+
+    texels = _binary_streams([(buf, st, ln)], w * h, fail).reshape(count, nf, h, w)
+    headers = {"frame_index": index["i"].astype(np.int64),
+               "position": field(48, 24).view("<f8").reshape(count, 3),
+               "view": field(72, 24).view("<f8").reshape(count, 3),
+               "up": field(96, 24).view("<f8").reshape(count, 3),
+               "frame_type": FRAME_TYPES[int(frame_type[0])]}
+    return headers, texels
 
 
 class Vismaps:
@@ -175,19 +327,22 @@ class Vismaps:
     frame_type ("local", "global" or "image"), texel_encoding, names (where each frame was read)
     """
 
-    def __init__(self, frames):
+    def __init__(self, frames, texels=None):
         if not frames:
             raise VismapError("vismaps", None, "no vismap found")
-        frames.sort(key=lambda f: f[0]["frame_index"])
+        order = sorted(range(len(frames)), key=lambda k: frames[k][0]["frame_index"])
+        if texels is not None:
+            texels = texels if order == list(range(len(frames))) else texels[order]
+        frames = [frames[k] for k in order]
         first = frames[0][0]
-        for header, texels, name in frames:
+        for header, _, name in frames:
             for key in ("frame_type", "width", "height", "faces", "texel_encoding"):
                 if header[key] != first[key]:
                     raise VismapError(name, None, "%s %r differs from the first frame's %r"
                                       % (key, header[key], first[key]))
         self.frame_type = first["frame_type"]
         self.texel_encoding = first["texel_encoding"]
-        self.texels = np.stack([t for _, t, _ in frames])
+        self.texels = texels if texels is not None else np.stack([t for _, t, _ in frames])
         self.names = [n for _, _, n in frames]
         self.frame_index = np.array([h["frame_index"] for h, _, _ in frames], dtype=np.int64)
         for key in ("position", "view", "up"):
@@ -195,6 +350,28 @@ class Vismaps:
         self.exact_visible = np.array([h["exact_visible"] for h, _, _ in frames])
         self.exact_cosine_weighted = np.array(
             [h["exact_cosine_weighted"] for h, _, _ in frames])
+
+    @classmethod
+    def _from_arrays(cls, path, chunks):
+        """From decoded binary chunks (_chunk_binary), sorted by frame index."""
+        self = cls.__new__(cls)
+        index = np.concatenate([c[0]["frame_index"] for c in chunks])
+        order = np.argsort(index, kind="stable")
+        sorted_ = bool(np.all(order == np.arange(len(order))))
+
+        def join(key):
+            a = np.concatenate([c[0][key] for c in chunks])
+            return a if sorted_ else a[order]
+        self.frame_type = chunks[0][0]["frame_type"]
+        self.texel_encoding = "binary-rle"
+        texels = np.concatenate([c[1] for c in chunks]) if len(chunks) > 1 else chunks[0][1]
+        self.texels = texels if sorted_ else texels[order]
+        self.frame_index = join("frame_index")
+        self.position, self.view, self.up = join("position"), join("view"), join("up")
+        self.names = ["%s[%d]" % (path, k) for k in self.frame_index]
+        self.exact_visible = np.full(len(self.frame_index), np.nan)
+        self.exact_cosine_weighted = np.full(len(self.frame_index), np.nan)
+        return self
 
     def __len__(self):
         return len(self.frame_index)
@@ -215,23 +392,28 @@ class Vismaps:
 
 def load(path):
     """A bundle directory, a bundle chunk file, a directory of vismap files, or one vismap."""
-    frames = []
+    items = []  # (bytes, name, the buffer holding them, their offset in it)
     if os.path.isdir(path):
         names = sorted(os.listdir(path))
         chunks = [n for n in names if CHUNK_NAME.match(n)]
         if chunks or path.rstrip("/").endswith(".vismaps"):
+            fast = [_chunk_binary(os.path.join(path, n)) for n in chunks]
+            if chunks and all(f is not None for f in fast) and \
+                    len({f[1].shape[1:] for f in fast}) == 1 and \
+                    len({f[0]["frame_type"] for f in fast}) == 1:
+                index = np.concatenate([f[0]["frame_index"] for f in fast])
+                if len(np.unique(index)) == len(index):
+                    return Vismaps._from_arrays(path, fast)
             seen = {}
             for n in chunks:
-                for index, data in _read_chunk(os.path.join(path, n)):
+                for index, data, base, offset in _read_chunk(os.path.join(path, n)):
                     if index in seen:
-                        if seen[index] != data:
+                        if bytes(seen[index]) != bytes(data):
                             raise VismapError(os.path.join(path, n), None,
                                               "frame %d differs from another chunk's" % index)
                         continue
                     seen[index] = data
-                    name = "%s[%d]" % (path, index)
-                    header, texels = read_vismap(data, name)
-                    frames.append((header, texels, name))
+                    items.append((data, "%s[%d]" % (path, index), base, offset))
         else:
             for n in names:
                 p = os.path.join(path, n)
@@ -240,18 +422,26 @@ def load(path):
                 with open(p, "rb") as f:
                     data = f.read()
                 if data[:8] == MAGIC:
-                    header, texels = read_vismap(data, p)
-                    frames.append((header, texels, p))
+                    items.append((data, p, data, 0))
     elif CHUNK_NAME.match(os.path.basename(path)):
-        for index, data in _read_chunk(path):
-            name = "%s[%d]" % (path, index)
-            header, texels = read_vismap(data, name)
-            frames.append((header, texels, name))
+        items = [(data, "%s[%d]" % (path, index), base, offset)
+                 for index, data, base, offset in _read_chunk(path)]
     else:
         with open(path, "rb") as f:
-            header, texels = read_vismap(f.read(), path)
-        frames.append((header, texels, path))
-    return Vismaps(frames)
+            data = f.read()
+        items = [(data, path, data, 0)]
+    parsed = [(_parse(data, name), data, name, base, offset)
+              for data, name, base, offset in items]
+    binary = [p for p in parsed if p[0][0]["texel_encoding"] == "binary-rle"]
+    shapes = {(h["faces"], h["height"], h["width"]) for (h, _), _, _, _, _ in binary}
+    if binary and len(binary) == len(parsed) and len(shapes) == 1:
+        faces, h, w = shapes.pop()
+        texels = _binary_frames(
+            [(data, streams, name, base, offset)
+             for (_, streams), data, name, base, offset in binary],
+            h * w).reshape(len(binary), faces, h, w)
+        return Vismaps([(header, None, name) for (header, _), _, name, _, _ in binary], texels)
+    return Vismaps([read_vismap(data, name) + (name,) for _, data, name, _, _ in parsed])
 
 
 # ---------------------------------------------------------------------------------------------

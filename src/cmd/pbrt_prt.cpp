@@ -19,6 +19,7 @@
 #include <glm/geometric.hpp>
 
 #include "cmd/cli_numbers.h"
+#include "core/hemicube/hemicube.h"
 #include "core/image/image_io.h"
 #include "core/vismap/vismap.h"
 #include "core/vismap/vismap_source.h"
@@ -115,9 +116,15 @@ int transfer(const std::vector<std::string>& args) {
     std::vector<pbrt::VismapRef> refs;  // bundles expanded into their frames
     for (const std::string& path : maps)
         for (pbrt::VismapRef& r : pbrt::vismapRefs(path)) refs.push_back(std::move(r));
+    std::map<uint32_t, std::shared_ptr<const pbrt::HemicubeWeights>> heldWeights;
     for (const pbrt::VismapRef& ref : refs) {
         const std::string& path = ref.name;
         const pbrt::Vismap map = ref.read();
+        // Held for the command: the table of a resolution is then built once, not per map.
+        if (map.header.frameType != pbrt::VismapFrameType::Image &&
+            !heldWeights.count(map.header.width))
+            heldWeights[map.header.width] =
+                pbrt::sharedHemicubeWeights(static_cast<int>(map.header.width));
         const int64_t index = map.header.frameIndex;
         if (index < 0 || index > 0xFFFFFFFFll)
             throw std::runtime_error(path + ": frame index " + std::to_string(index) +

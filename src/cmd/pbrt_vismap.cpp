@@ -164,6 +164,15 @@ int64_t fractionalTexels(const Vismap& m) {
 
 bool isDirectory(const std::string& path);
 
+// The texel weights of a hemicube resolution are shared only while someone holds them: the
+// command holds each resolution it meets for its whole life, so that thousands of maps of one
+// resolution build the table once.
+void holdWeights(const Vismap& m) {
+    static std::map<uint32_t, std::shared_ptr<const pbrt::HemicubeWeights>> held;
+    if (m.header.frameType == VismapFrameType::Image || held.count(m.header.width)) return;
+    held[m.header.width] = pbrt::sharedHemicubeWeights(static_cast<int>(m.header.width));
+}
+
 // The maps of the command line's paths, bundles expanded into their frames.
 std::vector<pbrt::VismapRef> refsOf(const std::vector<std::string>& paths) {
     std::vector<pbrt::VismapRef> refs;
@@ -262,6 +271,7 @@ int stats(const std::vector<std::string>& files, bool json) {
     for (const pbrt::VismapRef& ref : refsOf(files)) {
         const std::string& f = ref.name;
         Vismap m = ref.read();
+        holdWeights(m);
         pbrt::VisibleFractions v = pbrt::visibleFractions(m);
         char buf[64];
         if (json) {
@@ -359,6 +369,7 @@ void diffPair(const pbrt::VismapRef& ra, const pbrt::VismapRef& rb, const DiffTo
     const std::string& a = ra.name;
     const std::string& b = rb.name;
     Vismap ma = ra.read(), mb = rb.read();
+    holdWeights(ma);
     if (ma.header.frameType != mb.header.frameType || ma.header.width != mb.header.width ||
         ma.header.height != mb.header.height)
         throw std::runtime_error("'" + a + "' and '" + b +
@@ -663,6 +674,7 @@ VertexResults loadVertexResults(const std::string& scenePath, int shape, const s
         }
         const std::string& path = ref->name;
         const Vismap map = ref->read();
+        holdWeights(map);
         // Fractions measured about other normals (another scene, shape or orientation than
         // this run's) would be shown on the wrong side of the surface.
         if (!frameUsesNormal(map.header, r.normals[v]))

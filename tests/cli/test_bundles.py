@@ -451,6 +451,23 @@ class PythonReader(unittest.TestCase):
                 f.write(bytes([b[0] ^ 1]))
             with self.assertRaisesRegex(pbrt_vismap.VismapError, r"m\.0\.vismap: byte \d+: CRC"):
                 pbrt_vismap.load(path)
+            # The same in a bundle: the whole-chunk reader falls back to the frame by frame
+            # one, which names the chunk and the offset.
+            with open(os.path.join(tmp, "s.pbrt"), "w") as f:
+                f.write(scene("m.vismaps", 8))
+            r = run([PBRT, "--quiet", "--frames", "0:2", "s.pbrt"], tmp)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(len(pbrt_vismap.load(os.path.join(tmp, "m.vismaps"))), 2)
+            chunk = os.path.join(tmp, "m.vismaps", "frames-000000000000-000000000002.chunk")
+            with open(chunk, "r+b") as f:
+                f.seek(200)
+                b = f.read(1)
+                f.seek(200)
+                f.write(bytes([b[0] ^ 1]))
+            with self.assertRaisesRegex(pbrt_vismap.VismapError,
+                                        r"frames-000000000000-000000000002\.chunk: byte \d+: "
+                                        r"bundle chunk CRC"):
+                pbrt_vismap.load(os.path.join(tmp, "m.vismaps"))
 
 
 if __name__ == "__main__":

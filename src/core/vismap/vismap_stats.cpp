@@ -62,15 +62,23 @@ double clampedCosine(CubeFace face, double s0, double t0, double s1, double t1,
 VisibleFractions localFractions(const Vismap& map) {
     const int R = static_cast<int>(map.header.width);
     std::shared_ptr<const HemicubeWeights> w = sharedHemicubeWeights(R);
+    const bool coverage = map.header.texelEncoding == VismapTexelEncoding::CoverageFloat;
     double solid = 0, cosine = 0;
+    // Only the above-horizon texels carry weight (the others have none: skipping them adds
+    // nothing), in the order of the face arrays.
     for (int f = 0; f < static_cast<int>(map.header.faceCount); ++f) {
-        CubeFace face = *cubeFaceFromIndex(f);
-        for (int j = 0; j < R; ++j)
-            for (int i = 0; i < R; ++i) {
-                const double v = vismapTexelValue(map, f, size_t(j) * R + i);
+        const CubeFace face = *cubeFaceFromIndex(f);
+        const TexelRange range = localTexelRange(face, R);
+        const double* solidAngles = w->solidAngles(face).data();
+        const double* cosines = w->cosineWeights(face).data();
+        for (int j = range.j0; j < range.j1; ++j)
+            for (int i = range.i0; i < range.i1; ++i) {
+                const size_t k = static_cast<size_t>(j) * R + i;
+                const double v = coverage ? static_cast<double>(map.coverage[f][k])
+                                          : (map.faces[f][k] != 0 ? 1.0 : 0.0);
                 if (v != 0) {
-                    solid += v * w->localSolidAngle(face, i, j);
-                    cosine += v * w->cosineWeight(face, i, j);
+                    solid += v * solidAngles[k];
+                    cosine += v * cosines[k];
                 }
             }
     }
