@@ -161,6 +161,7 @@ class SequenceRenderer final : public Renderer {
         std::string alongList;
 
         std::vector<FrameContext> frames;
+        frames.reserve(static_cast<size_t>(std::max<int64_t>(end - begin, 0)));
         int64_t skipped = 0;
         std::string skippedList;
         for (int64_t i = begin; i < end; ++i) {
@@ -222,6 +223,9 @@ class SequenceRenderer final : public Renderer {
                                 "uses them, or their triangles have no area or their normals "
                                 "cancel)");
         placementTimer.reset();
+        // The frames hold the placements now: a million of them are 80 MB not needed while
+        // rendering.
+        std::vector<VertexPlacement>().swap(placements_);
         schedule.frames = std::move(frames);
         schedule.skippedFrames = std::move(skippedFrames);
         schedule.resume = resume_ || job.options.resume;

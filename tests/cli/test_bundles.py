@@ -314,7 +314,8 @@ class Interrupted(unittest.TestCase):
         cls.bundle = os.path.join(ref, "t.vismaps")
         cls.reference = {}
         for name in chunks(cls.bundle):
-            cls.reference.update(pbrt_vismap._read_chunk(os.path.join(cls.bundle, name)))
+            for index, data, _, _ in pbrt_vismap._read_chunk(os.path.join(cls.bundle, name)):
+                cls.reference[index] = bytes(data)
 
     @classmethod
     def tearDownClass(cls):
@@ -344,8 +345,8 @@ class Interrupted(unittest.TestCase):
         r = run([VISMAP, "stats", "--json", bundle], os.path.dirname(bundle))
         self.assertEqual(r.returncode, 0, r.stderr)
         for name in chunks(bundle):
-            for index, data in pbrt_vismap._read_chunk(os.path.join(bundle, name)):
-                self.assertEqual(data, self.reference[index], index)
+            for index, data, _, _ in pbrt_vismap._read_chunk(os.path.join(bundle, name)):
+                self.assertEqual(bytes(data), self.reference[index], index)
 
     def test_sigkill_at_random_moments_then_resume_gives_the_same_bytes(self):
         rng = random.Random(1)

@@ -70,8 +70,10 @@ FrameSchedule scheduleFrames(const RenderJob& job, int64_t runBegin, int64_t run
 void runFrames(RenderJob& job, const FrameSchedule& schedule) {
     const std::vector<FrameContext>& shardFrames = schedule.frames;
     job.film.beginRun(schedule.shardBegin, schedule.shardEnd);
-    const std::vector<FrameContext> frames =
-        schedule.resume ? incompleteFrames(job, shardFrames) : shardFrames;
+    // Without --resume the shard's own list, not a copy (a million frames are 170 MB).
+    std::vector<FrameContext> toResume;
+    if (schedule.resume) toResume = incompleteFrames(job, shardFrames);
+    const std::vector<FrameContext>& frames = schedule.resume ? toResume : shardFrames;
     {
         std::vector<int64_t> indices;
         indices.reserve(frames.size());

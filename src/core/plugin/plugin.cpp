@@ -133,7 +133,7 @@ std::string PluginParams::getString(std::string_view name) const {
 }
 
 std::string PluginParams::getOutputPath(std::string_view name) const {
-    const std::string path = getString(name);
+    std::string path = getString(name);
     const std::string declaration = "'string " + std::string(name) + "'";
     if (path.empty()) fail(name, declaration + " must not be empty");
     const std::string problem = outputPathProblem(path);
@@ -145,7 +145,7 @@ std::string PluginParams::getVismapOutputPath(std::string_view name) const {
     // A bundle (a name ending in .vismaps) is a directory of chunk files: one that exists is
     // written into, if it can be.
     const std::string bundle = ".vismaps";
-    const std::string written = getString(name);
+    std::string written = getString(name);
     std::error_code error;
     if (written.size() > bundle.size() &&
         written.compare(written.size() - bundle.size(), bundle.size(), bundle) == 0 &&
@@ -158,7 +158,7 @@ std::string PluginParams::getVismapOutputPath(std::string_view name) const {
             fail(name, "cannot write the bundle '" + written + "': " + std::strerror(errno));
         return written;
     }
-    const std::string path = getOutputPath(name);
+    std::string path = getOutputPath(name);
     const std::string problem = vismapExtensionProblem(path);
     if (!problem.empty()) fail(name, "cannot write '" + path + "': " + problem);
     return path;

@@ -317,6 +317,7 @@ std::string BundleWriter::writeChunk(Pending& p) {
     std::vector<BundleFrame> frames = std::move(p.frames);
     if (const BundleReader* reader = existing()) {
         std::vector<int64_t> fresh;
+        fresh.reserve(frames.size());
         for (const BundleFrame& f : frames) fresh.push_back(f.index);
         std::sort(fresh.begin(), fresh.end());
         for (int64_t index : reader->frames())
@@ -328,7 +329,7 @@ std::string BundleWriter::writeChunk(Pending& p) {
               [](const BundleFrame& a, const BundleFrame& b) { return a.index < b.index; });
     writeBundleChunk(directory_, p.begin, p.end, frames);
     written_.emplace_back(p.begin, p.end);
-    const std::string path = (fs::path(directory_) / bundleChunkName(p.begin, p.end)).string();
+    std::string path = (fs::path(directory_) / bundleChunkName(p.begin, p.end)).string();
     // Chunks of other ranges (or damaged ones) that this run's chunks now cover are superseded.
     if (const BundleReader* reader = existing()) {
         auto covered = [&](int64_t begin, int64_t end) {

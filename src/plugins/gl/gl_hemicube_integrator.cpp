@@ -143,6 +143,7 @@ void GlHemicubeIntegrator::renderFrames(const FrameWork& work,
     if (frames.empty()) return;
     ensureRenderer(work.scene);
     std::vector<Mat4> placements;
+    placements.reserve(frames.size());
     for (const FrameContext& f : frames) placements.push_back(f.cameraToWorld);
     std::vector<std::vector<uint8_t>> faces;
     {

@@ -41,7 +41,7 @@ class GlHemicubeIntegrator : public SurfaceIntegrator {
     static Settings readSettings(const PluginParams& params, const CreateContext& context,
                                  bool nameSaysGlobal);
 
-    explicit GlHemicubeIntegrator(Settings settings) : settings_(std::move(settings)) {}
+    explicit GlHemicubeIntegrator(const Settings& settings) : settings_(settings) {}
     ~GlHemicubeIntegrator() override;
 
     bool needsRayQueries() const override { return false; }

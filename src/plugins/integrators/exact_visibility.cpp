@@ -88,11 +88,11 @@ class ExactVisibility final : public SurfaceIntegrator {
             params.fail("quadricsegments",
                         "'integer quadricsegments' must be between 8 and 1048576");
         s.beam.quadricSegments = segments;
-        return std::make_unique<ExactVisibility>(std::move(s), context.diagnostics);
+        return std::make_unique<ExactVisibility>(s, context.diagnostics);
     }
 
-    ExactVisibility(Settings settings, Diagnostics& diagnostics)
-        : settings_(std::move(settings)), diagnostics_(diagnostics) {}
+    ExactVisibility(const Settings& settings, Diagnostics& diagnostics)
+        : settings_(settings), diagnostics_(diagnostics) {}
 
     bool needsRayQueries() const override { return false; }
 
