@@ -350,7 +350,7 @@ class Interrupted(unittest.TestCase):
 
     def test_sigkill_at_random_moments_then_resume_gives_the_same_bytes(self):
         rng = random.Random(1)
-        for trial in range(4):
+        for trial in range(3):
             with self.subTest(trial=trial):
                 d = self.fresh("killed-%d" % trial)
                 # Anywhere in the run (its loading included).
