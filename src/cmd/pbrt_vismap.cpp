@@ -122,22 +122,6 @@ std::string vec(const glm::dvec3& v) {
     return buf;
 }
 
-// The whole file, or a VismapError with the reason it cannot be read (as readVismapFile gives:
-// a directory would otherwise read as an empty, "truncated" file).
-std::string readBytes(const std::string& path) {
-    struct stat st;
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-        throw pbrt::VismapError(path, pbrt::VismapError::kNoOffset,
-                                "cannot read: it is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw pbrt::VismapError(path, pbrt::VismapError::kNoOffset,
-                                std::string("cannot open: ") + std::strerror(errno));
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 bool isCoverage(const Vismap& m) {
     return m.header.texelEncoding == pbrt::VismapTexelEncoding::CoverageFloat;
 }
@@ -177,7 +161,8 @@ void holdWeights(const Vismap& m) {
 std::vector<pbrt::VismapRef> refsOf(const std::vector<std::string>& paths) {
     std::vector<pbrt::VismapRef> refs;
     for (const std::string& p : paths) {
-        if (!pbrt::isBundle(p) && isDirectory(p)) readBytes(p);  // "cannot read: it is a directory"
+        if (!pbrt::isBundle(p) && isDirectory(p))
+            pbrt::readVismapBytes(p);  // "cannot read: it is a directory"
         for (pbrt::VismapRef& r : pbrt::vismapRefs(p)) refs.push_back(std::move(r));
     }
     return refs;

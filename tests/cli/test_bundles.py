@@ -56,10 +56,28 @@ def same_tree(a, b):
                for f in chunks(a))
 
 
-class Bundles(unittest.TestCase):
+class Scratch(unittest.TestCase):
+    """A class-wide temporary directory, and fresh subdirectories of it."""
+
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp()
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp)
+
+    def fresh(self, name):
+        d = os.path.join(self.tmp, name)
+        shutil.rmtree(d, ignore_errors=True)
+        os.mkdir(d)
+        return d
+
+
+class Bundles(Scratch):
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
         # The reference: the same run into a bundle and into per-frame files.
         cls.scene = os.path.join(cls.tmp, "b.pbrt")
         with open(cls.scene, "w") as f:
@@ -78,16 +96,6 @@ class Bundles(unittest.TestCase):
         os.mkdir(cls.files)
         r = run([PBRT, "--quiet", cls.files_scene], cls.files)
         assert r.returncode == 0, r.stderr
-
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.tmp)
-
-    def fresh(self, name):
-        d = os.path.join(self.tmp, name)
-        shutil.rmtree(d, ignore_errors=True)
-        os.mkdir(d)
-        return d
 
     # -- Writing -------------------------------------------------------------------------------
 
@@ -169,10 +177,9 @@ class Bundles(unittest.TestCase):
         size = os.path.getsize(os.path.join(self.bundle, chunks(self.bundle)[0]))
         r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=%dk" % (size * 3 // 2048 + 8),
                             "tmpfs", d], capture_output=True, text=True)
-        if r.returncode != 0:
-            if os.environ.get("PBRT_REQUIRE_ALL") == "1":
-                self.fail("cannot mount a small tmpfs here: " + r.stderr.strip())
-            self.skipTest("cannot mount a small tmpfs here: " + r.stderr.strip())
+        # The project's machines run the tests as root (scripts/test.sh installs as root): a
+        # tmpfs that cannot be mounted is a failure, not a skip.
+        self.assertEqual(r.returncode, 0, "cannot mount a small tmpfs: " + r.stderr.strip())
         try:
             r = run([PBRT, "--quiet", "--threads", "1", self.scene], d)
             self.assertEqual(r.returncode, 1, r.stderr)
@@ -295,13 +302,13 @@ class Bundles(unittest.TestCase):
                                     shallow=False))
 
 
-class Interrupted(unittest.TestCase):
+class Interrupted(Scratch):
     """Runs stopped part way: the terrain at 64 texels a face on one thread takes a few
     seconds, long enough to be killed anywhere."""
 
     @classmethod
     def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp()
+        super().setUpClass()
         cls.scene = os.path.join(cls.tmp, "b64.pbrt")
         with open(cls.scene, "w") as f:
             f.write(scene("t.vismaps", 64))
@@ -316,16 +323,6 @@ class Interrupted(unittest.TestCase):
         for name in chunks(cls.bundle):
             for index, data, _, _ in pbrt_vismap._read_chunk(os.path.join(cls.bundle, name)):
                 cls.reference[index] = bytes(data)
-
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.tmp)
-
-    def fresh(self, name):
-        d = os.path.join(self.tmp, name)
-        shutil.rmtree(d, ignore_errors=True)
-        os.mkdir(d)
-        return d
 
     def start_and_stop(self, d, sig, delay):
         p = subprocess.Popen([PBRT, "--quiet", "--threads", "1", self.scene], cwd=d,

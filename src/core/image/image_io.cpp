@@ -342,6 +342,13 @@ std::string outputPathProblem(const std::string& path) {
     return "";
 }
 
+bool isBundlePath(const std::string& path) {
+    std::string p = path;
+    while (p.size() > 1 && p.back() == '/') p.pop_back();
+    const std::string ext = ".vismaps";
+    return p.size() > ext.size() && p.compare(p.size() - ext.size(), ext.size(), ext) == 0;
+}
+
 std::string insertFileSuffix(const std::string& path, const std::string& suffix) {
     if (suffix.empty()) return path;
     size_t slash = path.find_last_of('/');

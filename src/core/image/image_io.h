@@ -39,6 +39,9 @@ std::string imageExtensionProblem(const std::string& path);
 // "" unless path ends in an image format's extension (.exr, .png, .jpg, ...), which a vismap
 // written there would misname: why not, for the plugins that write vismaps.
 std::string vismapExtensionProblem(const std::string& path);
+// True for a vismap bundle's name (core/vismap/bundle.h): it ends in ".vismaps" (a trailing
+// slash allowed).
+bool isBundlePath(const std::string& path);
 
 // Checked before rendering, so a long render does not fail at its end: "" when a file can be
 // created at path (its directory exists, is a directory and is writable, and path is not a

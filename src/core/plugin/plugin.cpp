@@ -144,12 +144,9 @@ std::string PluginParams::getOutputPath(std::string_view name) const {
 std::string PluginParams::getVismapOutputPath(std::string_view name) const {
     // A bundle (a name ending in .vismaps) is a directory of chunk files: one that exists is
     // written into, if it can be.
-    const std::string bundle = ".vismaps";
     std::string written = getString(name);
     std::error_code error;
-    if (written.size() > bundle.size() &&
-        written.compare(written.size() - bundle.size(), bundle.size(), bundle) == 0 &&
-        std::filesystem::exists(written, error)) {
+    if (isBundlePath(written) && std::filesystem::exists(written, error)) {
         if (!std::filesystem::is_directory(written, error))
             fail(name, "cannot write the bundle '" + written +
                            "': it exists and is not a directory (a bundle is a directory of "

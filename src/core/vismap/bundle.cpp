@@ -54,13 +54,6 @@ std::string entryBytes(const BundleChunk& chunk, const BundleChunk::Entry& entry
     return bytes;
 }
 
-bool isBundlePath(const std::string& path) {
-    std::string p = path;
-    while (p.size() > 1 && p.back() == '/') p.pop_back();
-    const std::string ext = kBundleExtension;
-    return p.size() > ext.size() && p.compare(p.size() - ext.size(), ext.size(), ext) == 0;
-}
-
 std::string bundleChunkName(int64_t begin, int64_t end) {
     char name[64];
     std::snprintf(name, sizeof name, "frames-%012" PRId64 "-%012" PRId64 ".chunk", begin, end);

@@ -22,13 +22,12 @@
 #include <utility>
 #include <vector>
 
+#include "core/image/image_io.h"
+
 namespace pbrt {
 
 constexpr int64_t kBundleChunkFrames = 1024;
-constexpr const char* kBundleExtension = ".vismaps";
-
-// True for a bundle's name (the film's filename): it ends in ".vismaps".
-bool isBundlePath(const std::string& path);
+// A bundle's name ends in ".vismaps": isBundlePath (core/image/image_io.h, the file-name rules).
 
 // "frames-000000001024-000000002048.chunk": the chunk of frames [begin, end); and its inverse
 // (nullopt for any other name).
