@@ -17,6 +17,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <charconv>
 
 #include <cerrno>
 #include <cmath>
@@ -116,10 +117,24 @@ exit status: 0 success, 1 bad file or difference above tolerance (verify: frames
 
 using Usage = pbrt::CliUsageError;
 
+// A double as printf's "%.17g" writes it (to_chars with a precision is specified to), without
+// printf's cost, which dominated `stats` over a bundle.
+void appendG17(std::string& out, double v) {
+    char buf[64];
+    const std::to_chars_result r =
+        std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+    out.append(buf, r.ptr);
+}
+
 std::string vec(const glm::dvec3& v) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", v.x, v.y, v.z);
-    return buf;
+    std::string out = "[";
+    appendG17(out, v.x);
+    out += ", ";
+    appendG17(out, v.y);
+    out += ", ";
+    appendG17(out, v.z);
+    out += "]";
+    return out;
 }
 
 bool isCoverage(const Vismap& m) {
@@ -138,23 +153,15 @@ std::string exactJson(double v) {
     return std::isnan(v) ? "null" : exactText(v);
 }
 
-// Texels strictly between 0 and 1 (coverage maps; 0 for binary ones).
-int64_t fractionalTexels(const Vismap& m) {
-    int64_t n = 0;
-    for (const std::vector<float>& face : m.coverage)
-        for (float c : face) n += c > 0 && c < 1;
-    return n;
-}
-
 bool isDirectory(const std::string& path);
 
 // The texel weights of a hemicube resolution are shared only while someone holds them: the
 // command holds each resolution it meets for its whole life, so that thousands of maps of one
 // resolution build the table once.
-void holdWeights(const Vismap& m) {
-    static std::map<uint32_t, std::shared_ptr<const pbrt::HemicubeWeights>> held;
-    if (m.header.frameType == VismapFrameType::Image || held.count(m.header.width)) return;
-    held[m.header.width] = pbrt::sharedHemicubeWeights(static_cast<int>(m.header.width));
+void holdWeights(const pbrt::VismapHeader& h) {
+    static std::map<uint32_t, std::shared_ptr<const pbrt::FractionTables>> held;
+    if (h.frameType == VismapFrameType::Image || held.count(h.width)) return;
+    held[h.width] = pbrt::sharedFractionTables(static_cast<int>(h.width));
 }
 
 // The maps of the command line's paths, bundles expanded into their frames.
@@ -253,44 +260,49 @@ int decode(const std::string& file, const std::string& prefix, int scale) {
 }
 
 int stats(const std::vector<std::string>& files, bool json) {
+    std::string line;
     for (const pbrt::VismapRef& ref : refsOf(files)) {
         const std::string& f = ref.name;
-        Vismap m = ref.read();
-        holdWeights(m);
-        pbrt::VisibleFractions v = pbrt::visibleFractions(m);
-        char buf[64];
+        const pbrt::VismapSummary s = pbrt::summarizeVismap(ref.bytes(), f);
+        holdWeights(s.header);
+        const pbrt::VismapHeader& h = s.header;
+        const pbrt::VisibleFractions& v = s.fractions;
+        const bool coverage = h.texelEncoding == pbrt::VismapTexelEncoding::CoverageFloat;
+        line.clear();
         if (json) {
-            std::cout << "{\"file\": " << pbrt::jsonQuote(f) << ", \"frame_type\": \""
-                      << vismapFrameTypeName(m.header.frameType) << "\", \"resolution\": ["
-                      << m.header.width << ", " << m.header.height
-                      << "], \"faces\": " << m.header.faceCount
-                      << ", \"frame_index\": " << m.header.frameIndex;
-            std::snprintf(buf, sizeof buf, "%.17g", v.visible);
-            std::cout << ", \"visible_fraction\": " << buf;
-            std::snprintf(buf, sizeof buf, "%.17g", v.cosineWeighted);
-            std::cout << ", \"cosine_weighted_visible_fraction\": " << buf
-                      << ", \"position\": " << vec(m.header.position)
-                      << ", \"view\": " << vec(m.header.view) << ", \"texel_encoding\": \""
-                      << pbrt::vismapTexelEncodingName(m.header.texelEncoding) << "\"";
-            if (isCoverage(m))
-                std::cout << ", \"fractional_texels\": " << fractionalTexels(m)
-                          << ", \"exact_visible_fraction\": " << exactJson(m.header.exactVisible)
-                          << ", \"exact_cosine_weighted_visible_fraction\": "
-                          << exactJson(m.header.exactCosineWeighted);
-            std::cout << "}\n";
+            line += "{\"file\": " + pbrt::jsonQuote(f) + ", \"frame_type\": \"" +
+                    vismapFrameTypeName(h.frameType) + "\", \"resolution\": [" +
+                    std::to_string(h.width) + ", " + std::to_string(h.height) +
+                    "], \"faces\": " + std::to_string(h.faceCount) +
+                    ", \"frame_index\": " + std::to_string(h.frameIndex) +
+                    ", \"visible_fraction\": ";
+            appendG17(line, v.visible);
+            line += ", \"cosine_weighted_visible_fraction\": ";
+            appendG17(line, v.cosineWeighted);
+            line += ", \"position\": " + vec(h.position) + ", \"view\": " + vec(h.view) +
+                    ", \"texel_encoding\": \"" + pbrt::vismapTexelEncodingName(h.texelEncoding) +
+                    "\"";
+            if (coverage)
+                line += ", \"fractional_texels\": " + std::to_string(s.fractionalTexels) +
+                        ", \"exact_visible_fraction\": " + exactJson(h.exactVisible) +
+                        ", \"exact_cosine_weighted_visible_fraction\": " +
+                        exactJson(h.exactCosineWeighted);
+            line += "}\n";
         } else {
+            char buf[64];
             std::snprintf(buf, sizeof buf, "%.6f %.6f", v.visible, v.cosineWeighted);
-            std::cout << f << ": " << vismapFrameTypeName(m.header.frameType) << " "
-                      << m.header.width << "x" << m.header.height
-                      << ", visible fraction / cosine-weighted: " << buf;
-            if (isCoverage(m)) {
-                std::cout << "; coverage-float, " << fractionalTexels(m) << " fractional texel(s)";
-                const double ev = m.header.exactVisible, ec = m.header.exactCosineWeighted;
+            line += f + ": " + vismapFrameTypeName(h.frameType) + " " + std::to_string(h.width) +
+                    "x" + std::to_string(h.height) + ", visible fraction / cosine-weighted: " + buf;
+            if (coverage) {
+                line += "; coverage-float, " + std::to_string(s.fractionalTexels) +
+                        " fractional texel(s)";
+                const double ev = h.exactVisible, ec = h.exactCosineWeighted;
                 if (!std::isnan(ev) || !std::isnan(ec))
-                    std::cout << ", exact " << exactText(ev) << " / " << exactText(ec);
+                    line += ", exact " + exactText(ev) + " / " + exactText(ec);
             }
-            std::cout << "\n";
+            line += "\n";
         }
+        std::cout.write(line.data(), static_cast<std::streamsize>(line.size()));
     }
     return 0;
 }
@@ -354,7 +366,7 @@ void diffPair(const pbrt::VismapRef& ra, const pbrt::VismapRef& rb, const DiffTo
     const std::string& a = ra.name;
     const std::string& b = rb.name;
     Vismap ma = ra.read(), mb = rb.read();
-    holdWeights(ma);
+    holdWeights(ma.header);
     if (ma.header.frameType != mb.header.frameType || ma.header.width != mb.header.width ||
         ma.header.height != mb.header.height)
         throw std::runtime_error("'" + a + "' and '" + b +
@@ -659,7 +671,7 @@ VertexResults loadVertexResults(const std::string& scenePath, int shape, const s
         }
         const std::string& path = ref->name;
         const Vismap map = ref->read();
-        holdWeights(map);
+        holdWeights(map.header);
         // Fractions measured about other normals (another scene, shape or orientation than
         // this run's) would be shown on the wrong side of the surface.
         if (!frameUsesNormal(map.header, r.normals[v]))

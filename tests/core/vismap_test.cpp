@@ -179,6 +179,31 @@ TEST(VismapCrcTest, KnownVectors) {
     EXPECT_EQ(crc32Ieee("6789", 4, crc32Ieee("12345", 5)), 0xCBF43926u);
 }
 
+// The table-driven CRC (eight bytes a step) against the bit-by-bit definition of the polynomial,
+// for every length up to 80 (all alignments of the 8-byte steps and the tail) and every split of
+// a running checksum.
+TEST(VismapCrcTest, MatchesBitwiseDefinition) {
+    auto bitwise = [](const uint8_t* p, size_t n) {
+        uint32_t c = 0xFFFFFFFFu;
+        for (size_t i = 0; i < n; ++i) {
+            c ^= p[i];
+            for (int k = 0; k < 8; ++k) c = (c & 1) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
+        }
+        return c ^ 0xFFFFFFFFu;
+    };
+    std::mt19937 rng(7);
+    std::vector<uint8_t> data(80);
+    for (uint8_t& b : data) b = static_cast<uint8_t>(rng());
+    for (size_t n = 0; n <= data.size(); ++n) {
+        const uint32_t expected = bitwise(data.data(), n);
+        ASSERT_EQ(crc32Ieee(data.data(), n), expected) << n << " bytes";
+        for (size_t split = 0; split <= n; split += 3)
+            ASSERT_EQ(crc32Ieee(data.data() + split, n - split, crc32Ieee(data.data(), split)),
+                      expected)
+                << n << " bytes split at " << split;
+    }
+}
+
 // ---- Round trips -------------------------------------------------------------------------------
 
 TEST(VismapTest, ImagesOfManySizesAndDensitiesRoundTrip) {
@@ -1286,6 +1311,74 @@ TEST(VismapCoverageTest, VisibleFractionsAreTheWeightedSumsOfTheCoverage) {
         v.cosineWeighted,
         sum * 0.5 * (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0)) * dphi / M_PI,
         1e-15);
+}
+
+// summarizeVismap sums a binary local file's runs without expanding its texels: the same bits as
+// visibleFractions of the decoded map, within rounding of the texel-by-texel sum, at resolutions
+// summed by runs and above them, with runs that cross rows and cover whole faces.
+TEST(VismapFractionsTest, SummaryOfTheFileEqualsTheDecodedMapsFractions) {
+    std::mt19937 rng(11);
+    for (uint32_t R : {2u, 4u, 8u, 32u, 64u, 1026u}) {
+        for (double density : {0.0, 0.3, 0.9, 1.0}) {
+            if (R > 1024 && (density == 0.0 || density == 0.9)) continue;  // time under ASan
+            Vismap map = makeVismap(VismapFrameType::Local, R, R, 1);
+            if (density < 1) fillRandom(map, rng, density);
+            if (density > 0 && density < 1) addBlobs(map, rng, 3);
+            vismapClearBelowHorizon(map);
+            const std::string bytes = encodeVismap(map);
+            const VismapSummary s = summarizeVismap(bytes, "mem");
+            const VisibleFractions v = visibleFractions(decodeVismap(bytes, "mem"));
+            EXPECT_EQ(s.fractions.visible, v.visible) << R << " " << density;
+            EXPECT_EQ(s.fractions.cosineWeighted, v.cosineWeighted) << R << " " << density;
+            EXPECT_EQ(s.header.width, R);
+            EXPECT_EQ(s.fractionalTexels, 0);
+            // Against the texel-by-texel sum of the exact weights.
+            std::shared_ptr<const HemicubeWeights> w = sharedHemicubeWeights(int(R));
+            double solid = 0, cosine = 0;
+            for (int f = 0; f < 5; ++f)
+                for (uint32_t j = 0; j < R; ++j)
+                    for (uint32_t i = 0; i < R; ++i)
+                        if (map.at(f, i, j)) {
+                            solid += w->localSolidAngle(CubeFace(f), int(i), int(j));
+                            cosine += w->cosineWeight(CubeFace(f), int(i), int(j));
+                        }
+            EXPECT_NEAR(s.fractions.visible, solid / (2 * M_PI), 1e-13) << R << " " << density;
+            EXPECT_NEAR(s.fractions.cosineWeighted, cosine, 1e-13) << R << " " << density;
+            if (density == 0) {
+                EXPECT_EQ(s.fractions.visible, 0.0);
+            }
+            if (density == 1) {
+                // Above R = 1024 a texel-by-texel sum of 5 R^2 terms: its rounding grows with R.
+                EXPECT_NEAR(s.fractions.visible, 1.0, R > 1024 ? 1e-12 : 1e-14) << R;
+            }
+        }
+    }
+    // Other maps are decoded: a coverage map's fractional texels are counted.
+    Vismap coverage = makeCoverageVismap(VismapFrameType::Local, 8, 8);
+    fillRandomCoverage(coverage, rng);
+    vismapClearBelowHorizon(coverage);
+    const VismapSummary c = summarizeVismap(encodeVismap(coverage), "mem");
+    const Vismap decoded = decodeVismap(encodeVismap(coverage), "mem");
+    EXPECT_EQ(c.fractions.visible, visibleFractions(decoded).visible);
+    EXPECT_EQ(c.fractionalTexels, fractionalTexels(decoded));
+    EXPECT_GT(c.fractionalTexels, 0);
+}
+
+// A damaged file gets the decoder's message from the summary too.
+TEST(VismapFractionsTest, SummaryRejectsWhatTheDecoderRejects) {
+    std::string file = encodeVismap(makeVismap(VismapFrameType::Local, 4, 4, 1));
+    std::vector<uint8_t> allOnes = rleEncode(std::vector<uint8_t>(16, 1).data(), 16);
+    const std::string belowHorizon = withFaceStream(file, 2, allOnes);
+    std::string truncatedRun = withFaceStream(file, 4, {0x05});  // 5 of 16 texels
+    for (const std::string& bad : {belowHorizon, truncatedRun}) {
+        const std::string expected = decodeError(bad).what();
+        try {
+            summarizeVismap(bad, "test.vismap");
+            ADD_FAILURE() << "no error for: " << expected;
+        } catch (const VismapError& e) {
+            EXPECT_EQ(std::string(e.what()), expected);
+        }
+    }
 }
 
 TEST(VismapCoverageTest, FileHoldsFrameRespectsTheEncoding) {

@@ -222,7 +222,18 @@ std::string BundleReader::frameBytes(int64_t index) const {
         throw VismapError(directory_, VismapError::kNoOffset,
                           "the bundle holds no frame " + std::to_string(index));
     const BundleChunk& chunk = chunks_[it->second.first];
-    return entryBytes(chunk, chunk.entries[it->second.second]);
+    const BundleChunk::Entry& entry = chunk.entries[it->second.second];
+    std::lock_guard<std::mutex> lock(cacheMutex_);
+    if (cachedChunk_ != it->second.first) {
+        cachedChunk_ = SIZE_MAX;
+        cachedBytes_ = readVismapBytes(chunk.path);
+        cachedChunk_ = it->second.first;
+    }
+    if (entry.offset + entry.size > cachedBytes_.size())
+        throw VismapError(chunk.path, entry.offset,
+                          "cannot read frame " + std::to_string(index) +
+                              ": the chunk is shorter than when the bundle was opened");
+    return cachedBytes_.substr(entry.offset, entry.size);
 }
 
 std::string BundleReader::frameName(int64_t index) const {

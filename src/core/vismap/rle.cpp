@@ -78,7 +78,8 @@ void decodeRuns(const uint8_t* data, size_t size, size_t count, uint8_t* out) {
             throw RleError(pos, "truncated: the stream ends after " + std::to_string(filled) +
                                     " of " + std::to_string(count) + " texels");
         const size_t runStart = pos;
-        const uint32_t run = rleReadVarint(data, size, pos);
+        // Most runs fit one varint byte: read those here, the rest (and every error) there.
+        const uint32_t run = data[pos] < 0x80 ? data[pos++] : rleReadVarint(data, size, pos);
         if (run == 0 && !first)
             throw RleError(runStart, "zero-length run (only the first run, of 1s, may be empty)");
         if (run > count - filled)

@@ -125,14 +125,19 @@ std::string hex32(uint32_t v) {
     return os.str();
 }
 
-std::array<uint32_t, 256> makeCrcTable() {
-    std::array<uint32_t, 256> table{};
+// Eight tables for the CRC, eight bytes a step ("slicing by 8"): table[0] is the classic
+// byte-at-a-time table, table[k][n] the CRC of byte n followed by k zero bytes.
+using CrcTables = std::array<std::array<uint32_t, 256>, 8>;
+CrcTables makeCrcTables() {
+    CrcTables t{};
     for (uint32_t n = 0; n < 256; ++n) {
         uint32_t c = n;
         for (int k = 0; k < 8; ++k) c = (c & 1) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
-        table[n] = c;
+        t[0][n] = c;
     }
-    return table;
+    for (uint32_t n = 0; n < 256; ++n)
+        for (int k = 1; k < 8; ++k) t[k][n] = (t[k - 1][n] >> 8) ^ t[0][t[k - 1][n] & 0xFF];
+    return t;
 }
 
 std::string numberText(double v) {
@@ -730,13 +735,24 @@ std::string readVismapBytes(const std::string& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
         throw VismapError(path, VismapError::kNoOffset, "cannot read: it is a directory");
-    std::ifstream in(path, std::ios::binary);
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in)
         throw VismapError(path, VismapError::kNoOffset,
                           std::string("cannot open: ") + std::strerror(errno));
+    // One allocation and one read of the size the file has now; whatever it gained since is
+    // appended after (the checks then see it as trailing bytes).
     std::string bytes;
+    const std::streamoff size = in.tellg();
+    if (size > 0 && in.seekg(0)) {
+        bytes.resize(static_cast<size_t>(size));
+        in.read(bytes.data(), size);
+        bytes.resize(static_cast<size_t>(in.gcount()));
+    } else {
+        in.clear();
+        in.seekg(0);
+    }
     char buffer[1 << 16];
-    while (in.read(buffer, sizeof buffer) || in.gcount() > 0)
+    while (in && (in.read(buffer, sizeof buffer) || in.gcount() > 0))
         bytes.append(buffer, static_cast<size_t>(in.gcount()));
     if (in.bad())
         throw VismapError(path, VismapError::kNoOffset,
@@ -745,10 +761,18 @@ std::string readVismapBytes(const std::string& path) {
 }
 
 uint32_t crc32Ieee(const void* data, size_t size, uint32_t crc) {
-    static const std::array<uint32_t, 256> table = makeCrcTable();
+    static const CrcTables t = makeCrcTables();
     const uint8_t* p = static_cast<const uint8_t*>(data);
     uint32_t c = crc ^ 0xFFFFFFFFu;
-    for (size_t i = 0; i < size; ++i) c = table[(c ^ p[i]) & 0xFF] ^ (c >> 8);
+    size_t i = 0;
+    for (; i + 8 <= size; i += 8) {
+        // Byte order spelled out, so the result does not depend on the machine's.
+        const uint32_t lo = c ^ (uint32_t(p[i]) | uint32_t(p[i + 1]) << 8 |
+                                 uint32_t(p[i + 2]) << 16 | uint32_t(p[i + 3]) << 24);
+        c = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^
+            t[3][p[i + 4]] ^ t[2][p[i + 5]] ^ t[1][p[i + 6]] ^ t[0][p[i + 7]];
+    }
+    for (; i < size; ++i) c = t[0][(c ^ p[i]) & 0xFF] ^ (c >> 8);
     return c ^ 0xFFFFFFFFu;
 }
 

@@ -1,14 +1,110 @@
 #include "core/vismap/vismap_stats.h"
 
+#include <array>
 #include <cmath>
+#include <map>
+#include <mutex>
 
 #include <glm/geometric.hpp>
 
 #include "core/hemicube/hemicube.h"
+#include "core/vismap/rle.h"  // rleReadVarint
 
 namespace pbrt {
 
+// Per-row prefix sums of the local texel weights, so that a run of open texels costs one
+// subtraction per row it touches instead of one addition per texel.
+struct FractionTables {
+    int resolution = 0;
+    std::shared_ptr<const HemicubeWeights> weights;
+    // Row j of a face: R + 1 sums, entry i the sum of texels 0 .. i-1 of the row.
+    std::vector<double> solidRows;                  // the same on every face
+    std::array<std::vector<double>, 5> cosineRows;  // +X -X +Y -Y +Z (0 below the horizon)
+    bool summedByRuns() const { return !solidRows.empty(); }
+};
+
 namespace {
+
+// Binary local maps up to this resolution are summed run by run; the tables take 6 R (R + 1)
+// doubles (48 MiB at 1024). Larger ones are summed texel by texel.
+constexpr int kRunTablesMaxResolution = 1024;
+
+std::vector<double> rowPrefixes(const std::vector<double>& texels, int R) {
+    std::vector<double> rows(static_cast<size_t>(R) * (R + 1));
+    for (int j = 0; j < R; ++j) {
+        double* row = &rows[static_cast<size_t>(j) * (R + 1)];
+        const double* w = &texels[static_cast<size_t>(j) * R];
+        row[0] = 0;
+        for (int i = 0; i < R; ++i) row[i + 1] = row[i] + w[i];
+    }
+    return rows;
+}
+
+std::shared_ptr<FractionTables> buildFractionTables(int R) {
+    auto t = std::make_shared<FractionTables>();
+    t->resolution = R;
+    t->weights = sharedHemicubeWeights(R);
+    if (R > kRunTablesMaxResolution) return t;
+    t->solidRows = rowPrefixes(t->weights->solidAngles(CubeFace::PosZ), R);
+    for (int f = 0; f < 5; ++f)
+        t->cosineRows[f] = rowPrefixes(t->weights->cosineWeights(*cubeFaceFromIndex(f)), R);
+    return t;
+}
+
+// Adds one face's weights of a binary local file's stream to solid and cosine, walking its runs
+// without expanding them: each run of 1s costs one subtraction per row it touches. False where the
+// stream is not valid (the checks of rleDecode) or opens a texel below the horizon: the caller
+// then decodes the map, for the decoder's own message.
+bool sumFaceStream(const uint8_t* data, size_t size, const FractionTables& t, int f, double& solid,
+                   double& cosine) {
+    const size_t R = static_cast<size_t>(t.resolution), count = R * R;
+    const TexelRange above = localTexelRange(static_cast<CubeFace>(f), t.resolution);
+    const double* solidRows = t.solidRows.data();
+    const double* cosineRows = t.cosineRows[f].data();
+    size_t pos = 0, filled = 0, i = 0, j = 0;  // (i, j): the texel at `filled`
+    bool one = true, first = true;
+    while (filled < count) {
+        if (pos >= size) return false;
+        uint32_t run = data[pos];
+        if (run < 0x80) {
+            ++pos;
+        } else {
+            try {
+                run = rleReadVarint(data, size, pos);
+            } catch (const RleError&) {
+                return false;
+            }
+        }
+        if ((run == 0 && !first) || run > count - filled) return false;
+        first = false;
+        filled += run;
+        if (!one) {
+            i += run;
+            if (i >= R) {
+                j += i / R;
+                i %= R;
+            }
+        } else {
+            for (size_t left = run; left > 0;) {
+                const size_t piece = std::min(left, R - i);
+                if (j < size_t(above.j0) || j >= size_t(above.j1) || i < size_t(above.i0) ||
+                    i + piece > size_t(above.i1))
+                    return false;
+                const size_t row = j * (R + 1);
+                solid += solidRows[row + i + piece] - solidRows[row + i];
+                cosine += cosineRows[row + i + piece] - cosineRows[row + i];
+                left -= piece;
+                i += piece;
+                if (i == R) {
+                    i = 0;
+                    ++j;
+                }
+            }
+        }
+        one = !one;
+    }
+    return pos == size;
+}
 
 // Integral of the unit direction over the spherical quadrilateral with (unit) corners a, b, c,
 // d, counter-clockwise seen from outside: half the sum over edges of the edge's angle times its
@@ -61,26 +157,44 @@ double clampedCosine(CubeFace face, double s0, double t0, double s1, double t1,
 
 VisibleFractions localFractions(const Vismap& map) {
     const int R = static_cast<int>(map.header.width);
-    std::shared_ptr<const HemicubeWeights> w = sharedHemicubeWeights(R);
     const bool coverage = map.header.texelEncoding == VismapTexelEncoding::CoverageFloat;
+    std::shared_ptr<const FractionTables> tables = sharedFractionTables(R);
+    const HemicubeWeights* w = tables->weights.get();
+    const bool byRuns = tables->summedByRuns();
     double solid = 0, cosine = 0;
-    // Only the above-horizon texels carry weight (the others have none: skipping them adds
-    // nothing), in the order of the face arrays.
+    // Only the above-horizon texels carry weight, in the order of the face arrays. Runs of open
+    // texels (1, or coverage exactly 1) within a row are summed from the row prefixes, in the
+    // order a file's runs are (summarizeVismap): a map gives the same value read from its file
+    // or built in memory, and a coverage map of 0s and 1s the binary map's.
     for (int f = 0; f < static_cast<int>(map.header.faceCount); ++f) {
         const CubeFace face = *cubeFaceFromIndex(f);
         const TexelRange range = localTexelRange(face, R);
         const double* solidAngles = w->solidAngles(face).data();
         const double* cosines = w->cosineWeights(face).data();
-        for (int j = range.j0; j < range.j1; ++j)
-            for (int i = range.i0; i < range.i1; ++i) {
-                const size_t k = static_cast<size_t>(j) * R + i;
-                const double v = coverage ? static_cast<double>(map.coverage[f][k])
-                                          : (map.faces[f][k] != 0 ? 1.0 : 0.0);
+        const uint8_t* bits = map.faces[f].data();
+        const float* values = coverage ? map.coverage[f].data() : nullptr;
+        auto open = [&](size_t k) { return coverage ? values[k] == 1.0f : bits[k] != 0; };
+        for (int j = range.j0; j < range.j1; ++j) {
+            const size_t row = static_cast<size_t>(j) * R;
+            for (int i = range.i0; i < range.i1;) {
+                const size_t k = row + i;
+                if (byRuns && open(k)) {
+                    int e = i + 1;
+                    while (e < range.i1 && open(row + e)) ++e;
+                    const size_t prefix = static_cast<size_t>(j) * (R + 1);
+                    solid += tables->solidRows[prefix + e] - tables->solidRows[prefix + i];
+                    cosine += tables->cosineRows[f][prefix + e] - tables->cosineRows[f][prefix + i];
+                    i = e;
+                    continue;
+                }
+                const double v = coverage ? static_cast<double>(values[k]) : (bits[k] ? 1.0 : 0.0);
                 if (v != 0) {
                     solid += v * solidAngles[k];
                     cosine += v * cosines[k];
                 }
+                ++i;
             }
+        }
     }
     return {solid / (2 * M_PI), cosine};
 }
@@ -126,6 +240,48 @@ VisibleFractions imageFractions(const Vismap& map) {
 }
 
 }  // namespace
+
+std::shared_ptr<const FractionTables> sharedFractionTables(int resolution) {
+    static std::mutex mutex;
+    static std::map<int, std::weak_ptr<const FractionTables>> cache;
+    std::lock_guard<std::mutex> lock(mutex);
+    std::weak_ptr<const FractionTables>& slot = cache[resolution];
+    std::shared_ptr<const FractionTables> tables = slot.lock();
+    if (!tables) {
+        tables = buildFractionTables(resolution);
+        slot = tables;
+    }
+    return tables;
+}
+
+int64_t fractionalTexels(const Vismap& map) {
+    int64_t n = 0;
+    for (const std::vector<float>& face : map.coverage)
+        for (float c : face) n += c > 0 && c < 1;
+    return n;
+}
+
+VismapSummary summarizeVismap(const std::string& bytes, const std::string& name) {
+    const VismapFileInfo info = inspectVismap(bytes, name);
+    const VismapHeader& h = info.header;
+    if (h.frameType == VismapFrameType::Local &&
+        h.texelEncoding != VismapTexelEncoding::CoverageFloat) {
+        std::shared_ptr<const FractionTables> tables = sharedFractionTables(int(h.width));
+        if (tables->summedByRuns()) {
+            double solid = 0, cosine = 0;
+            bool valid = true;
+            for (int f = 0; f < 5 && valid; ++f)
+                valid = sumFaceStream(
+                    reinterpret_cast<const uint8_t*>(bytes.data()) + info.faceOffsets[f],
+                    info.faceBytes[f], *tables, f, solid, cosine);
+            if (valid) return {h, {solid / (2 * M_PI), cosine}, 0};
+            // The decoder throws its message here; should it accept the map after all, the
+            // texel-by-texel path below gives the fractions.
+        }
+    }
+    const Vismap map = decodeVismap(bytes, name);
+    return {h, visibleFractions(map), fractionalTexels(map)};
+}
 
 VisibleFractions visibleFractions(const Vismap& map) {
     switch (map.header.frameType) {
