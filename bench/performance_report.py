@@ -231,6 +231,46 @@ def main():
     v["load_build_s"] = "%.3f" % ld["load_seconds"]
     v["load_bvh_s"] = "%.3f" % ld["bvh_seconds"]
     v["load_triangles"] = "{:,}".format(ld["triangles"])
+    # Bundles: the output's cost against no output, in the same process (two threads).
+    bundle_cost = [(t["pipeline_bundle_seconds"] - t["pipeline_noop_seconds"]) /
+                   t["pipeline_noop_seconds"] for t in two]
+    files_cost = [(t["pipeline_seconds"] - t["pipeline_noop_seconds"]) /
+                  t["pipeline_noop_seconds"] for t in two]
+    v["bundle_overhead_worst"] = "%.1f%%" % (100 * max(bundle_cost))
+    v["files_overhead_worst"] = "%.1f%%" % (100 * max(files_cost))
+    v["bundle_overhead_verdict"] = verdict(max(bundle_cost), 0.02, higher=False)
+    rows = ["| mesh | frame | no output (s) | bundle (s) | per-frame files (s) | bundle cost | "
+            "per-frame files cost |", "|---|---|---|---|---|---|---|"]
+    for r, t, b, f in zip(sw, two, bundle_cost, files_cost):
+        rows.append("| %s | %s | %.3f | %.3f | %.3f | %+.1f%% | %+.1f%% |" % (
+            r["label"], r["frame_type"], t["pipeline_noop_seconds"],
+            t["pipeline_bundle_seconds"], t["pipeline_seconds"], 100 * b, 100 * f))
+    v["bundle_overhead_table"] = "\n".join(rows)
+    b = res["bundles"]
+    v["bundle_frames"] = "{:,}".format(b["bunny_frames"])
+    v["bundle_files"] = "{:,}".format(b["bunny_bundle_files"])
+    v["bundle_per_frame_files"] = "{:,}".format(b["bunny_per_frame_files"])
+    v["bundle_mb"] = "%.1f" % (b["bunny_bundle_bytes"] / 1e6)
+    v["bundle_files_verdict"] = "met" if b["bunny_bundle_files"] <= 64 else "missed"
+    ratio = b["stats_per_frame_seconds"] / b["stats_bundle_seconds"]
+    v["stats_bundle_s"] = "%.2f" % b["stats_bundle_seconds"]
+    v["stats_per_frame_s"] = "%.2f" % b["stats_per_frame_seconds"]
+    v["stats_ratio"] = "%.1fx" % ratio
+    v["stats_verdict"] = verdict(ratio, 5.0)
+    v["python_load_s"] = "%.2f" % b["python_load_seconds"]
+    v["python_verdict"] = "met" if b["python_load_seconds"] < 2.0 else "missed"
+    m = b["million"]
+    v["million_vertices"] = "{:,}".format(m["vertices"])
+    v["million_frames"] = "{:,}".format(m["frames"])
+    v["million_rss"] = "%.0f MiB" % (m["peak_rss_bytes"] / 2 ** 20)
+    v["million_seconds"] = "%.0f" % m["seconds"]
+    v["million_chunks"] = "{:,}".format(m["chunk_files"])
+    v["million_open"] = str(m["most_open_files"])
+    v["million_threads"] = str(m["threads"])
+    v["million_resolution"] = "%dx%d" % (m["resolution"], m["resolution"])
+    v["million_verdict"] = "met" if (m["peak_rss_bytes"] < 512 * 2 ** 20 and
+                                     m["most_open_files"] <= m["threads"] + 1) else "missed"
+
     rss = res["rss"]
     v["rss_triangles"] = "{:,}".format(rss["triangles"])
     v["rss_ply_mb"] = "%.1f" % (rss["ply_bytes"] / 1e6)

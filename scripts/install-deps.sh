@@ -26,7 +26,7 @@ packages=(
 
 # The benchmarks' plots (bench/report.py) also need Debian's matplotlib.
 if [ "${1:-}" = "--bench" ]; then
-  packages+=(python3-matplotlib)
+  packages+=(python3-matplotlib strace)  # strace: the open files of the bundle benchmark
 fi
 
 missing=()

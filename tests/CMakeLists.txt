@@ -70,6 +70,10 @@ endif()
 add_test(NAME cli_bundles COMMAND ${PBRT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bundles.py)
 set_tests_properties(cli_bundles PROPERTIES TIMEOUT 900 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_PRT=$<TARGET_FILE:pbrt-prt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# pbrt-bake: closed forms, round trips of PLY, OBJ and glTF, the bunny against pbrt.
+add_test(NAME cli_bake COMMAND ${PBRT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bake.py)
+set_tests_properties(cli_bake PROPERTIES TIMEOUT 900 LABELS cli ENVIRONMENT
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_BAKE=$<TARGET_FILE:pbrt-bake>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 add_test(NAME cli_beams COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_beams.py)
 set_tests_properties(cli_beams PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -29,3 +29,11 @@ set_target_properties(pbrt-prt PROPERTIES
   BUILD_RPATH "$ORIGIN/../lib"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS pbrt-prt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(pbrt-bake pbrt_bake.cpp)
+target_link_libraries(pbrt-bake PRIVATE pbrt_bake)
+target_compile_options(pbrt-bake PRIVATE ${PBRT_WARNING_FLAGS})
+set_target_properties(pbrt-bake PROPERTIES
+  BUILD_RPATH "$ORIGIN/../lib"
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS pbrt-bake RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -91,9 +91,12 @@ per-frame files (base.ext -> base.<frame>.ext) or a bundle.
                                 orientation); the faces are rewound if the file's winding
                                 points against them. Exit 1 if a vismap's frame has another
                                 normal (not this scene's sequence)
-  render [--size WxH] [--up X Y Z] SCENE SHAPE BASE OUT.png
+  render [--size WxH] [--up X Y Z] [--grey | --plain] SCENE SHAPE BASE OUT.png
                                 a picture of that mesh coloured by cosine-weighted visible
-                                fraction (dark blue 0 ... yellow 1), seen from above (--up)
+                                fraction (dark blue 0 ... yellow 1), seen from above (--up);
+                                --grey: the fraction as a grey level, unlit (ambient
+                                occlusion); --plain: plain grey under a headlight (no maps
+                                shown); vertices without a map are shown grey (red with --grey)
 
   pack [--frames A:B] SOURCE... OUT.vismaps
                                 the vismaps of the sources (files, directories of them,
@@ -752,8 +755,13 @@ int ply(const std::string& scenePath, int shape, const std::string& base, const 
 
 // A picture of the mesh coloured by cosine-weighted visible fraction (interpolated across
 // triangles), lit by a headlight so the shape reads; ray cast through the embree plugin.
+// How render colours the mesh: the blue-to-yellow ramp of the cosine-weighted fraction under a
+// headlight; the fraction itself as a grey level, unlit (ambient occlusion as a baker stores it);
+// or a plain grey under the headlight (the mesh without its visibility).
+enum class RenderShading { Ramp, Grey, Plain };
+
 int render(const std::string& scenePath, int shape, const std::string& base, const std::string& out,
-           int width, int height, const glm::dvec3& up) {
+           int width, int height, const glm::dvec3& up, RenderShading shading) {
     VertexResults r = loadVertexResults(scenePath, shape, base);
     pbrt::Geometry geometry;
     pbrt::TriangleMesh mesh;
@@ -818,7 +826,13 @@ int render(const std::string& scenePath, int shape, const std::string& base, con
                     auto value = [&](uint32_t v) { return r.fractions[v].cosineWeighted; };
                     double f = w0 * value(i0) + w1 * value(i1) + w2 * value(i2);
                     double light = std::abs(glm::dot(glm::normalize(n), glm::dvec3(ray.direction)));
-                    sum += fractionColour(f) * static_cast<float>(0.35 + 0.65 * light);
+                    if (shading == RenderShading::Grey)
+                        sum += std::isfinite(f) ? glm::vec3(static_cast<float>(f))
+                                                : glm::vec3(0.6f, 0.3f, 0.3f);
+                    else if (shading == RenderShading::Plain)
+                        sum += glm::vec3(0.8f) * static_cast<float>(0.35 + 0.65 * light);
+                    else
+                        sum += fractionColour(f) * static_cast<float>(0.35 + 0.65 * light);
                 }
             image.at(x, y) = sum * 0.25f;
         }
@@ -1193,9 +1207,12 @@ int run(const std::vector<std::string>& a) {
     if (cmd == "render") {
         int width = 640, height = 480;
         glm::dvec3 up(0, 1, 0);
+        RenderShading shading = RenderShading::Ramp;
         std::vector<std::string> positional;
         for (size_t i = 0; i < rest.size(); ++i) {
-            if (rest[i] == "--size") {
+            if (rest[i] == "--grey" || rest[i] == "--plain") {
+                shading = rest[i] == "--grey" ? RenderShading::Grey : RenderShading::Plain;
+            } else if (rest[i] == "--size") {
                 if (i + 1 >= rest.size()) throw Usage("render: --size needs WxH");
                 const std::string& size = rest[++i];
                 const size_t x = size.find('x');
@@ -1223,7 +1240,8 @@ int run(const std::vector<std::string>& a) {
         if (positional.size() != 4) throw Usage("render needs SCENE SHAPE BASE OUT.png");
         const int shape = static_cast<int>(pbrt::parseCliInteger(positional[1], "render: SHAPE", 0,
                                                                  std::numeric_limits<int>::max()));
-        return render(positional[0], shape, positional[2], positional[3], width, height, up);
+        return render(positional[0], shape, positional[2], positional[3], width, height, up,
+                      shading);
     }
     if (cmd == "pack" || cmd == "merge") return writeBundleFrom(rest, cmd.c_str());
     if (cmd == "unpack") {

@@ -223,17 +223,27 @@ std::string BundleReader::frameBytes(int64_t index) const {
                           "the bundle holds no frame " + std::to_string(index));
     const BundleChunk& chunk = chunks_[it->second.first];
     const BundleChunk::Entry& entry = chunk.entries[it->second.second];
-    std::lock_guard<std::mutex> lock(cacheMutex_);
-    if (cachedChunk_ != it->second.first) {
-        cachedChunk_ = SIZE_MAX;
-        cachedBytes_ = readVismapBytes(chunk.path);
-        cachedChunk_ = it->second.first;
+    std::shared_ptr<const std::string> bytes;
+    {
+        std::lock_guard<std::mutex> lock(cacheMutex_);
+        for (size_t k = 0; k < cache_.size(); ++k)
+            if (cache_[k].first == it->second.first) {
+                bytes = cache_[k].second;
+                std::rotate(cache_.begin(), cache_.begin() + long(k), cache_.begin() + long(k) + 1);
+                break;
+            }
     }
-    if (entry.offset + entry.size > cachedBytes_.size())
+    if (!bytes) {  // read outside the lock: other threads go on with the chunks they have
+        bytes = std::make_shared<const std::string>(readVismapBytes(chunk.path));
+        std::lock_guard<std::mutex> lock(cacheMutex_);
+        cache_.insert(cache_.begin(), {it->second.first, bytes});
+        if (cache_.size() > kCachedChunks) cache_.pop_back();
+    }
+    if (entry.offset + entry.size > bytes->size())
         throw VismapError(chunk.path, entry.offset,
                           "cannot read frame " + std::to_string(index) +
                               ": the chunk is shorter than when the bundle was opened");
-    return cachedBytes_.substr(entry.offset, entry.size);
+    return bytes->substr(entry.offset, entry.size);
 }
 
 std::string BundleReader::frameName(int64_t index) const {

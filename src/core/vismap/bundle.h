@@ -97,11 +97,12 @@ class BundleReader {
     std::vector<BundleChunk> chunks_;
     std::vector<Damaged> damaged_;
     std::map<int64_t, std::pair<size_t, size_t>> where_;  // index -> (chunk, entry)
-    // The bytes of the chunk last read from: readers take a bundle's frames in order, and
-    // opening and seeking the file for each frame cost more than decoding it.
+    // The bytes of the chunks last read from (the most recent first): readers take a bundle's
+    // frames in order, a few threads at a time, and opening and seeking the file for each frame
+    // cost more than decoding it.
+    static constexpr size_t kCachedChunks = 4;
     mutable std::mutex cacheMutex_;
-    mutable std::string cachedBytes_;
-    mutable size_t cachedChunk_ = SIZE_MAX;
+    mutable std::vector<std::pair<size_t, std::shared_ptr<const std::string>>> cache_;
 };
 
 // Writes a chunk whole: under a temporary name in the directory (made if missing), then

@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/hemicube/hemicube.h"
-#include "core/vismap/rle.h"  // rleReadVarint
+#include "core/vismap/vismap_runs.h"
 
 namespace pbrt {
 
@@ -51,59 +51,17 @@ std::shared_ptr<FractionTables> buildFractionTables(int R) {
     return t;
 }
 
-// Adds one face's weights of a binary local file's stream to solid and cosine, walking its runs
-// without expanding them: each run of 1s costs one subtraction per row it touches. False where the
-// stream is not valid (the checks of rleDecode) or opens a texel below the horizon: the caller
-// then decodes the map, for the decoder's own message.
+// Adds one face's weights of a binary local file's stream to solid and cosine; false where the
+// stream is not valid or opens a texel below the horizon (forEachOpenRowPiece).
 bool sumFaceStream(const uint8_t* data, size_t size, const FractionTables& t, int f, double& solid,
                    double& cosine) {
-    const size_t R = static_cast<size_t>(t.resolution), count = R * R;
-    const TexelRange above = localTexelRange(static_cast<CubeFace>(f), t.resolution);
+    const size_t stride = static_cast<size_t>(t.resolution) + 1;
     const double* solidRows = t.solidRows.data();
     const double* cosineRows = t.cosineRows[f].data();
-    size_t pos = 0, filled = 0, i = 0, j = 0;  // (i, j): the texel at `filled`
-    bool one = true, first = true;
-    while (filled < count) {
-        if (pos >= size) return false;
-        uint32_t run = data[pos];
-        if (run < 0x80) {
-            ++pos;
-        } else {
-            try {
-                run = rleReadVarint(data, size, pos);
-            } catch (const RleError&) {
-                return false;
-            }
-        }
-        if ((run == 0 && !first) || run > count - filled) return false;
-        first = false;
-        filled += run;
-        if (!one) {
-            i += run;
-            if (i >= R) {
-                j += i / R;
-                i %= R;
-            }
-        } else {
-            for (size_t left = run; left > 0;) {
-                const size_t piece = std::min(left, R - i);
-                if (j < size_t(above.j0) || j >= size_t(above.j1) || i < size_t(above.i0) ||
-                    i + piece > size_t(above.i1))
-                    return false;
-                const size_t row = j * (R + 1);
-                solid += solidRows[row + i + piece] - solidRows[row + i];
-                cosine += cosineRows[row + i + piece] - cosineRows[row + i];
-                left -= piece;
-                i += piece;
-                if (i == R) {
-                    i = 0;
-                    ++j;
-                }
-            }
-        }
-        one = !one;
-    }
-    return pos == size;
+    return forEachOpenRowPiece(data, size, t.resolution, f, [&](size_t j, size_t i0, size_t i1) {
+        solid += solidRows[j * stride + i1] - solidRows[j * stride + i0];
+        cosine += cosineRows[j * stride + i1] - cosineRows[j * stride + i0];
+    });
 }
 
 // Integral of the unit direction over the spherical quadrilateral with (unit) corners a, b, c,

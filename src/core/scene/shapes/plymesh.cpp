@@ -282,21 +282,7 @@ void buildPlyMesh(const BuildContext& ctx, Geometry& out) {
     if (!scene)
         throwSceneError(loc,
                         "cannot read PLY file '" + pathString + "': " + importer.GetErrorString());
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        const aiMesh* mesh = scene->mMeshes[m];
-        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-            const aiFace& face = mesh->mFaces[f];
-            // (a face of no vertices would also fail an assertion in the triangulation)
-            if (face.mNumIndices == 0 || !face.mIndices)
-                throwSceneError(loc, "a face of '" + pathString + "' has no vertices");
-            for (unsigned k = 0; k < face.mNumIndices; ++k)
-                if (face.mIndices[k] >= mesh->mNumVertices)
-                    throwSceneError(loc, "a face of '" + pathString + "' uses vertex " +
-                                             std::to_string(face.mIndices[k]) +
-                                             ", but there are only " +
-                                             std::to_string(mesh->mNumVertices) + " vertices");
-        }
-    }
+    checkAssimpFaces(scene, loc, pathString);
     scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
     if (!scene)
         throwSceneError(loc,
@@ -306,14 +292,8 @@ void buildPlyMesh(const BuildContext& ctx, Geometry& out) {
         throwSceneError(loc,
                         "'" + pathString + "' is not a PLY file (it does not start with 'ply')");
 
-    size_t vertexTotal = 0;
-    bool hasNormals = scene->mNumMeshes > 0, hasUVs = scene->mNumMeshes > 0;
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        const aiMesh* mesh = scene->mMeshes[m];
-        vertexTotal += mesh->mNumVertices;
-        hasNormals = hasNormals && mesh->HasNormals();
-        hasUVs = hasUVs && mesh->HasTextureCoords(0);
-    }
+    AssimpGeometry g = gatherAssimpScene(scene, false, loc, pathString);
+    const size_t vertexTotal = g.positions.size();
     const bool orderKept = scene->mNumMeshes == 1 && header.vertexCount == vertexTotal;
     if (!orderKept && vertexTotal > 0)
         ctx.diag.warning(loc, "assimp read " + std::to_string(vertexTotal) + " vertices in " +
@@ -323,80 +303,7 @@ void buildPlyMesh(const BuildContext& ctx, Geometry& out) {
                                                       : std::string("no vertex count")) +
                                   ": its vertices do not correspond to the file's "
                                   "(sourceVertexCount 0)");
-
-    std::vector<glm::dvec3> positions, normals;
-    std::vector<glm::dvec2> uvs;
-    std::vector<uint32_t> indices;
-    positions.reserve(vertexTotal);
-    if (hasNormals) normals.reserve(vertexTotal);
-    if (hasUVs) uvs.reserve(vertexTotal);
-    size_t skippedFaces = 0;
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        const aiMesh* mesh = scene->mMeshes[m];
-        const uint32_t base = static_cast<uint32_t>(positions.size());
-        for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
-            const aiVector3D& p = mesh->mVertices[i];
-            positions.push_back({p.x, p.y, p.z});
-            if (hasNormals) {
-                const aiVector3D& n = mesh->mNormals[i];
-                normals.push_back({n.x, n.y, n.z});
-            }
-            if (hasUVs) {
-                const aiVector3D& t = mesh->mTextureCoords[0][i];
-                uvs.push_back({t.x, t.y});
-            }
-        }
-        indices.reserve(indices.size() + 3 * size_t(mesh->mNumFaces));
-        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-            const aiFace& face = mesh->mFaces[f];
-            if (face.mNumIndices != 3) {
-                ++skippedFaces;
-                continue;
-            }
-            for (int k = 0; k < 3; ++k) {
-                uint32_t index = face.mIndices[k];
-                if (index >= mesh->mNumVertices)
-                    throwSceneError(loc, "a face of '" + pathString + "' uses vertex " +
-                                             std::to_string(index) + ", but there are only " +
-                                             std::to_string(mesh->mNumVertices) + " vertices");
-                indices.push_back(base + index);
-            }
-        }
-    }
-    if (skippedFaces > 0)
-        ctx.diag.warning(loc, std::to_string(skippedFaces) + " faces of '" + pathString +
-                                  "' are points or lines, not polygons; they are skipped");
-    if (indices.empty()) {
-        ctx.diag.warning(loc, "'" + pathString + "' has no triangles; nothing is rendered");
-        return;
-    }
-    for (size_t i = 0; i < positions.size(); ++i)
-        if (!std::isfinite(positions[i].x) || !std::isfinite(positions[i].y) ||
-            !std::isfinite(positions[i].z))
-            throwSceneError(
-                loc, "vertex " + std::to_string(i) + " of '" + pathString + "' is not finite");
-    for (size_t i = 0; i < normals.size(); ++i) {
-        const glm::dvec3& n = normals[i];
-        if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z))
-            throwSceneError(loc, "the normal of vertex " + std::to_string(i) + " of '" +
-                                     pathString + "' is not finite");
-        if (n == glm::dvec3(0.0))
-            throwSceneError(loc, "the normal of vertex " + std::to_string(i) + " of '" +
-                                     pathString + "' has zero length");
-    }
-
-    TriangleMesh mesh;
-    mesh.origin = ctx.origin;
-    storeWorldPositions(positions, ctx.toWorld, loc, mesh);
-    if (!normals.empty()) {
-        invertShapeTransform(shape, ctx.toWorld);
-        storeWorldNormals(normals, ctx.toWorld, loc, mesh);
-    }
-    mesh.uvs.resize(uvs.size());
-    for (size_t i = 0; i < uvs.size(); ++i) mesh.uvs[i] = glm::vec2(uvs[i]);
-    mesh.indices = std::move(indices);
-    mesh.sourceVertexCount = orderKept ? positions.size() : 0;
-    out.meshes.push_back(std::move(mesh));
+    storeAssimpGeometry(ctx, std::move(g), loc, pathString, orderKept, out);
 }
 
 }  // namespace pbrt::shapes

@@ -11,6 +11,8 @@
 #include "core/scene/scene_description.h"
 #include "core/scene/shapes.h"
 
+struct aiScene;
+
 namespace pbrt::shapes {
 
 // Everything a builder needs besides the output.
@@ -26,9 +28,33 @@ struct BuildContext {
 void buildTriangleMesh(const BuildContext& ctx, Geometry& out);
 void buildBilinearMesh(const BuildContext& ctx, Geometry& out);
 void buildPlyMesh(const BuildContext& ctx, Geometry& out);
+void buildMeshFile(const BuildContext& ctx, Geometry& out);
 void buildLoopSubdiv(const BuildContext& ctx, Geometry& out);
 void buildSphere(const BuildContext& ctx, Geometry& out);
 void buildDisk(const BuildContext& ctx, Geometry& out);
+
+// ---- assimp, shared by plymesh and meshfile (meshfile.cpp) ----
+
+// Every face index of every mesh below its vertex count (before triangulation, which trusts
+// them), else a SceneError at loc.
+void checkAssimpFaces(const aiScene* scene, const SourceLocation& loc, const std::string& path);
+
+// A triangulated assimp scene's meshes as one object-space mesh.
+struct AssimpGeometry {
+    std::vector<glm::dvec3> positions, normals;  // normals: only if every mesh has them
+    std::vector<glm::dvec2> uvs;                 // the first texture coordinates, likewise
+    std::vector<uint32_t> indices;
+    size_t skippedFaces = 0;  // points and lines
+    unsigned meshCount = 0;   // meshes placed
+};
+// With nodeTransforms, the meshes the node hierarchy places, depth first, each by its nodes'
+// transforms; without, every mesh once in the scene's order, untransformed.
+AssimpGeometry gatherAssimpScene(const aiScene* scene, bool nodeTransforms,
+                                 const SourceLocation& loc, const std::string& path);
+// Checks (finite positions and normals, non-zero normals), transforms to world space and appends
+// the mesh; warns for skipped faces and for a file without triangles (nothing appended).
+void storeAssimpGeometry(const BuildContext& ctx, AssimpGeometry&& g, const SourceLocation& loc,
+                         const std::string& path, bool orderKept, Geometry& out);
 
 // ---- helpers shared by the builders (trianglemesh.cpp) ----
 

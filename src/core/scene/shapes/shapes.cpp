@@ -26,6 +26,7 @@ struct BuilderEntry {
 constexpr BuilderEntry kBuilders[] = {
     {"trianglemesh", shapes::buildTriangleMesh},
     {"plymesh", shapes::buildPlyMesh},
+    {"meshfile", shapes::buildMeshFile},
     {"sphere", shapes::buildSphere},
     {"disk", shapes::buildDisk},
     {"loopsubdiv", shapes::buildLoopSubdiv},
