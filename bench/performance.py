@@ -372,14 +372,17 @@ def bundles(tmp, repeat):
     out["stats_bundle_seconds"] = stats_bundle
     out["stats_per_frame_seconds"] = stats_files
     load = ("import sys, time; sys.path.insert(0, %r); import pbrt_vismap; "
-            "t = time.perf_counter(); m = pbrt_vismap.load(%r); m.visible_fraction(); "
-            "print(time.perf_counter() - t)" % (os.path.join(ROOT, "python"), bundle))
-    seconds = []
+            "t = time.perf_counter(); m = pbrt_vismap.load(%r); t1 = time.perf_counter(); "
+            "m.visible_fraction(); print(t1 - t, time.perf_counter() - t1)"
+            % (os.path.join(ROOT, "python"), bundle))
+    seconds, fractions = [], []
     for _ in range(repeat):
         r = subprocess.run(["/usr/bin/python3", "-c", load], capture_output=True, text=True)
         if r.returncode != 0:
             raise RuntimeError("the Python reader failed:\n%s" % r.stderr[-3000:])
-        seconds.append(float(r.stdout))
+        seconds.append(float(r.stdout.split()[0]))
+        fractions.append(float(r.stdout.split()[1]))
+    out["python_fractions_seconds"] = min(fractions)
     out["python_load_seconds"] = min(seconds)
     shutil.rmtree(work)
 
@@ -412,22 +415,19 @@ def bunny_ply(path):
     """The pbrt-v2 bunny (a trianglemesh under Translate 0 -.033 0) as a binary PLY, positions
     as pbrt computes them (the translation in double, stored as float)."""
     import re
-    import numpy as np
     with open(BUNNY) as f:
         text = f.read()
-    p = re.search(r'"point P"\s*\[([^\]]*)\]', text).group(1).split()
-    i = re.search(r'"integer indices"\s*\[([^\]]*)\]', text).group(1).split()
-    positions = np.array([float(x) for x in p]).reshape(-1, 3) + [0.0, -0.033, 0.0]
-    faces = np.array([int(x) for x in i], dtype="<i4").reshape(-1, 3)
+    p = [float(x) for x in re.search(r'"point P"\s*\[([^\]]*)\]', text).group(1).split()]
+    i = [int(x) for x in re.search(r'"integer indices"\s*\[([^\]]*)\]', text).group(1).split()]
+    n, m = len(p) // 3, len(i) // 3
     with open(path, "wb") as f:
         f.write(("ply\nformat binary_little_endian 1.0\nelement vertex %d\n"
                  "property float x\nproperty float y\nproperty float z\nelement face %d\n"
-                 "property list uchar int vertex_indices\nend_header\n"
-                 % (len(positions), len(faces))).encode())
-        f.write(positions.astype("<f4").tobytes())
-        rows = np.zeros(len(faces), dtype=[("n", "u1"), ("v", "<i4", 3)])
-        rows["n"], rows["v"] = 3, faces
-        f.write(rows.tobytes())
+                 "property list uchar int vertex_indices\nend_header\n" % (n, m)).encode())
+        f.write(b"".join(struct.pack("<fff", p[3 * k], p[3 * k + 1] - 0.033, p[3 * k + 2])
+                         for k in range(n)))
+        f.write(b"".join(struct.pack("<Biii", 3, i[3 * k], i[3 * k + 1], i[3 * k + 2])
+                         for k in range(m)))
 
 
 def bake_benchmark(tmp):
@@ -441,14 +441,16 @@ def bake_benchmark(tmp):
     # pbrt over the same vertices and maps as scenes/bunny-vertices.pbrt, writing no files.
     noop = os.path.join(work, "noop.pbrt")
     with open(noop, "w") as f:
-        f.write('Film "film_noop"\nSampler "hemicube_sampler"\nCamera "hemicube_camera"\n'
+        f.write('Film "film_noop"\nSampler "hemicube_sampler" "integer xresolution" 32 '
+                '"integer yresolution" 32\nCamera "hemicube_camera"\n'
                 'SurfaceIntegrator "visibility"\n'
                 'Renderer "sequence_renderer" "integer meshshape" 0 "string orientation" "auto"\n'
                 'WorldBegin\nInclude "%s"\nWorldEnd\n' % BUNNY)
     pbrt_seconds = bake_seconds = 1e300
     for _ in range(2):  # interleaved, best of two each
         start = time.perf_counter()
-        r = subprocess.run([PBRT, "--quiet", noop], cwd=work, capture_output=True, text=True)
+        r = subprocess.run([PBRT, "--quiet", "--stats", "noop.json", noop], cwd=work,
+                           capture_output=True, text=True)
         if r.returncode != 0:
             raise RuntimeError("pbrt failed:\n" + r.stderr[-3000:])
         pbrt_seconds = min(pbrt_seconds, time.perf_counter() - start)
@@ -462,6 +464,12 @@ def bake_benchmark(tmp):
         bake_seconds = min(bake_seconds, time.perf_counter() - start)
     with open(os.path.join(work, "bake.json")) as f:
         stats = json.load(f)
+    with open(os.path.join(work, "noop.json")) as f:
+        noop_rays = json.load(f)["rays_traced"]
+    if noop_rays != stats["pbrt"]["rays_traced"]:  # the same work, or the ratio means nothing
+        raise RuntimeError("pbrt traced %d rays, pbrt-bake's pbrt %d" %
+                           (noop_rays, stats["pbrt"]["rays_traced"]))
+    out["bunny_rays"] = noop_rays
     out["bunny_vertices"] = stats["bake"]["vertices"]
     out["bunny_without_frame"] = stats["bake"]["vertices_without_frame"]
     out["bunny_pbrt_noop_seconds"] = pbrt_seconds

@@ -8,15 +8,35 @@ import math
 import os
 import sys
 
-import matplotlib
+CHECK = "--check" in sys.argv[1:]
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+
+class _NoFigures:
+    """Stands in for matplotlib with --check, which compares the text only."""
+
+    def __getattr__(self, name):
+        return self
+
+    def __call__(self, *args, **kwargs):
+        return self
+
+    def __iter__(self):
+        return iter((self, self))
+
+
+if CHECK:
+    plt = _NoFigures()
+else:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOCS = os.path.join(ROOT, "docs")
 IMAGES = os.path.join(DOCS, "images")
 TEMPLATE = os.path.join(ROOT, "bench", "performance.md.in")
+BAKE_TEMPLATE = os.path.join(ROOT, "bench", "bake.md.in")
 
 
 def verdict(value, target, higher=True):
@@ -73,8 +93,8 @@ def overhead(run):
 
 
 def main():
-    path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "bench", "results",
-                                                              "performance.json")
+    args = [a for a in sys.argv[1:] if a != "--check"]
+    path = args[0] if args else os.path.join(ROOT, "bench", "results", "performance.json")
     with open(path) as f:
         res = json.load(f)
     os.makedirs(IMAGES, exist_ok=True)
@@ -258,6 +278,7 @@ def main():
     v["stats_ratio"] = "%.1fx" % ratio
     v["stats_verdict"] = verdict(ratio, 5.0)
     v["python_load_s"] = "%.2f" % b["python_load_seconds"]
+    v["python_fractions_s"] = "%.2f" % b["python_fractions_seconds"]
     v["python_verdict"] = "met" if b["python_load_seconds"] < 2.0 else "missed"
     m = b["million"]
     v["million_vertices"] = "{:,}".format(m["vertices"])
@@ -290,16 +311,51 @@ def main():
             o["decode_mtexels_per_s"]))
     v["output_table"] = "\n".join(rows)
 
-    with open(TEMPLATE) as f:
-        text = f.read()
-    for k, val in v.items():
-        text = text.replace("{{" + k + "}}", val)
-    if "{{" in text:
-        start = text.index("{{")
-        sys.exit("performance_report: unfilled placeholder %s" % text[start:start + 40])
-    with open(os.path.join(DOCS, "performance.md"), "w") as f:
-        f.write(text)
-    print("performance_report: wrote docs/performance.md and docs/images/performance-*.png")
+    # pbrt-bake (docs/bake.md, and two targets above).
+    k = res["bake"]
+    bake_ratio = k["bunny_bake_seconds"] / k["bunny_pbrt_noop_seconds"]
+    v["bake_vertices"] = "{:,}".format(k["bunny_vertices"])
+    v["bake_without_frame"] = "{:,}".format(k["bunny_without_frame"])
+    v["bake_pbrt_s"] = "%.2f" % k["bunny_pbrt_noop_seconds"]
+    v["bake_s"] = "%.2f" % k["bunny_bake_seconds"]
+    v["bake_ratio"] = "%.2f" % bake_ratio
+    v["bake_verdict"] = "met" if bake_ratio <= 1.10 else "missed"
+    g = k["grid"]
+    total = g["bake_peak_rss_bytes"] + g["pbrt_peak_rss_bytes"]
+    v["grid_triangles"] = "{:,}".format(g["triangles"])
+    v["grid_vertices"] = "{:,}".format(g["vertices"])
+    v["grid_s"] = "%.0f" % g["seconds"]
+    v["grid_bake_mib"] = "%.0f MiB" % (g["bake_peak_rss_bytes"] / 2 ** 20)
+    v["grid_pbrt_mib"] = "%.0f MiB" % (g["pbrt_peak_rss_bytes"] / 2 ** 20)
+    v["grid_total_mib"] = "%.0f MiB" % (total / 2 ** 20)
+    v["grid_verdict"] = "met" if total < 2 ** 30 else "missed"
+
+    stale = []
+    for template, name in ((TEMPLATE, "performance.md"), (BAKE_TEMPLATE, "bake.md")):
+        with open(template) as f:
+            text = f.read()
+        for key, val in v.items():
+            text = text.replace("{{" + key + "}}", val)
+        if "{{" in text:
+            start = text.index("{{")
+            sys.exit("performance_report: unfilled placeholder %s in %s"
+                     % (text[start:start + 40], template))
+        out = os.path.join(DOCS, name)
+        if CHECK:
+            with open(out) as f:
+                if f.read() != text:
+                    stale.append("docs/" + name)
+            continue
+        with open(out, "w") as f:
+            f.write(text)
+    if CHECK:
+        if stale:
+            sys.exit("performance_report: %s out of date with %s: rerun "
+                     "/usr/bin/python3 bench/performance_report.py" % (", ".join(stale), path))
+        print("performance_report: docs/performance.md and docs/bake.md match %s" % path)
+        return
+    print("performance_report: wrote docs/performance.md, docs/bake.md and "
+          "docs/images/performance-*.png")
 
 
 if __name__ == "__main__":

@@ -81,6 +81,12 @@ add_test(NAME cli_frames COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(cli_frames PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 
+# docs/performance.md and docs/bake.md against bench/results/performance.json (generated docs
+# are rewritten by bench/performance_report.py, never by hand).
+add_test(NAME docs_generated COMMAND ${Python3_EXECUTABLE}
+  ${PROJECT_SOURCE_DIR}/bench/performance_report.py --check)
+set_tests_properties(docs_generated PROPERTIES TIMEOUT 60 LABELS cli)
+
 # The README's and docs' claims against the files and tests they describe.
 add_test(NAME cli_claims COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_claims.py)
 set_tests_properties(cli_claims PROPERTIES TIMEOUT 60 LABELS cli ENVIRONMENT

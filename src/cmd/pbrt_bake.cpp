@@ -61,7 +61,9 @@ options:
   --ao cosine|uniform ambient occlusion as the cosine-weighted unoccluded fraction (the
                       default: a uniform sky's irradiance over pi) or the solid-angle fraction
   --sh ORDER          also the SH transfer vector of that order (ORDER^2 values a vertex)
-  --keep-maps DIR     keep the vismaps, as the bundle DIR (pbrt-vismap reads it)
+  --keep-maps DIR     keep the vismaps, as the bundle DIR (pbrt-vismap reads it); if DIR
+                      exists (a bake stopped by Ctrl-C), the bake resumes: only the frames
+                      missing from it are rendered
   --threads N         worker threads (default: all cores)
   --stats FILE        write what the run did as JSON: "bake" (vertices, those without a frame,
                       this command's peak memory and time) and "pbrt" (pbrt's --stats)
@@ -249,8 +251,12 @@ int run(const Options& o) {
                          mesh.occluderTriangles);
     const std::string bundle =
         o.keepMaps.empty() ? work + "/maps.vismaps" : fs::absolute(o.keepMaps).string();
-    if (!o.keepMaps.empty() && fs::exists(bundle))
-        throw Usage("--keep-maps: '" + o.keepMaps + "' exists; name a new directory");
+    // A kept bundle that exists is an earlier, interrupted bake of this file: resumed (pbrt
+    // checks every frame it finds against the vertex it belongs to and renders the rest).
+    std::error_code ec;
+    const bool resume = !o.keepMaps.empty() && fs::exists(bundle, ec);
+    if (resume && !fs::is_directory(bundle, ec))
+        throw Usage("--keep-maps: '" + o.keepMaps + "' exists and is not a bundle directory");
     {
         std::ofstream scene(work + "/bake.pbrt");
         scene << sceneText(o, bundle, occluders);
@@ -258,6 +264,7 @@ int run(const Options& o) {
     }
     std::vector<std::string> args;
     if (o.quiet) args.push_back("--quiet");
+    if (resume) args.push_back("--resume");
     if (o.threads > 0) args.insert(args.end(), {"--threads", std::to_string(o.threads)});
     const std::string pbrtStats = work + "/pbrt-stats.json";
     if (!o.statsFile.empty()) args.insert(args.end(), {"--stats", pbrtStats});
@@ -265,7 +272,10 @@ int run(const Options& o) {
     const int status = runPbrt(args, work);
     if (status != 0) {
         std::cerr << "pbrt-bake: error: pbrt stopped with status " << status
-                  << (status == 130 ? " (a signal)" : "") << "; nothing is written\n";
+                  << (status == 130 ? " (a signal)" : "") << "; nothing is written"
+                  << (o.keepMaps.empty() ? ""
+                                         : " (the same command resumes from " + o.keepMaps + ")")
+                  << "\n";
         return status == 130 ? 130 : 1;
     }
 

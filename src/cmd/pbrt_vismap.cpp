@@ -810,7 +810,8 @@ int render(const std::string& scenePath, int shape, const std::string& base, con
                     pbrt::Ray ray = pbrt::cameraToWorldRay(cameraToWorld, glm::dvec3(0.0), d);
                     pbrt::Hit hit;
                     if (!accelerator->intersect(ray, &hit)) {
-                        sum += glm::vec3(0.96f);
+                        // A dark ground for the grey levels of --grey, which run up to white.
+                        sum += glm::vec3(shading == RenderShading::Grey ? 0.05f : 0.96f);
                         continue;
                     }
                     uint32_t i0 = r.indices[3 * hit.triangle], i1 = r.indices[3 * hit.triangle + 1],
@@ -826,10 +827,16 @@ int render(const std::string& scenePath, int shape, const std::string& base, con
                     auto value = [&](uint32_t v) { return r.fractions[v].cosineWeighted; };
                     double f = w0 * value(i0) + w1 * value(i1) + w2 * value(i2);
                     double light = std::abs(glm::dot(glm::normalize(n), glm::dvec3(ray.direction)));
-                    if (shading == RenderShading::Grey)
-                        sum += std::isfinite(f) ? glm::vec3(static_cast<float>(f))
+                    if (shading == RenderShading::Grey) {
+                        // The PNG stores the fraction itself as the grey level (the image is
+                        // linear and written sRGB-encoded: decode first), as a vertex colour
+                        // is shown.
+                        const double g = std::clamp(f, 0.0, 1.0);
+                        const double linear =
+                            g <= 0.04045 ? g / 12.92 : std::pow((g + 0.055) / 1.055, 2.4);
+                        sum += std::isfinite(f) ? glm::vec3(static_cast<float>(linear))
                                                 : glm::vec3(0.6f, 0.3f, 0.3f);
-                    else if (shading == RenderShading::Plain)
+                    } else if (shading == RenderShading::Plain)
                         sum += glm::vec3(0.8f) * static_cast<float>(0.35 + 0.65 * light);
                     else
                         sum += fractionColour(f) * static_cast<float>(0.35 + 0.65 * light);

@@ -559,6 +559,28 @@ class RoundTrips(Scratch):
         self.assertLess(float(np.max(np.abs(np.array(frames[0]["position"]) - p))), 1e-4)
 
 
+class Resume(Scratch):
+    def test_a_kept_bundle_is_resumed_to_the_same_result(self):
+        tmp = self.scratch()
+        positions, faces, normals = open_box()
+        write_ply(os.path.join(tmp, "m.ply"), positions, faces, normals)
+        bake(tmp, "m.ply", "first.ply", "--keep-maps", "maps.vismaps")
+        # Every frame is there: the second run renders none and writes the same file.
+        bake(tmp, "m.ply", "second.ply", "--keep-maps", "maps.vismaps", "--stats", "s.json")
+        with open(os.path.join(tmp, "s.json")) as f:
+            stats = json.load(f)
+        self.assertEqual(stats["pbrt"]["rays_traced"], 0)
+        self.assertEqual(stats["bake"]["vertices"], len(positions))
+        self.assertEqual(read_bytes(os.path.join(tmp, "first.ply")),
+                         read_bytes(os.path.join(tmp, "second.ply")))
+        # A bundle that lost its frames is rendered again.
+        for name in os.listdir(os.path.join(tmp, "maps.vismaps")):
+            os.remove(os.path.join(tmp, "maps.vismaps", name))
+        bake(tmp, "m.ply", "third.ply", "--keep-maps", "maps.vismaps")
+        self.assertEqual(read_bytes(os.path.join(tmp, "first.ply")),
+                         read_bytes(os.path.join(tmp, "third.ply")))
+
+
 class Bunny(Scratch):
     def test_the_bunny_through_pbrt_bake_equals_pbrt_and_pbrt_vismap_ply(self):
         tmp = self.scratch()

@@ -11,6 +11,8 @@
 //                 float/texture alpha, shadowalpha, integer faceIndices
 //   plymesh       string filename (relative to the scene file's directory), read with assimp;
 //                 ignored: displacement, edgelength, alpha, shadowalpha
+//   meshfile      string filename: any format assimp reads, meshes placed by their nodes
+//                 (shapes/meshfile.cpp); ignored: alpha, shadowalpha
 //   bilinearmesh  point3 P, integer indices (4 a patch; optional for exactly 4 vertices),
 //                 normal N, point2 uv; two triangles a patch
 //   loopsubdiv    integer levels (v4) / nlevels (v2), default 3; point3 P; integer indices
