@@ -179,6 +179,16 @@ void PlyDocument::walkData() {
         if (end != token.c_str() + token.size())
             fail("'" + token + "' at byte " + std::to_string(start) + " is not a number");
     };
+    auto next = [&](const std::string& type) {  // the next value of the data, of that type
+        double v;
+        if (format_ == PlyFormat::Ascii) {
+            asciiToken(v);
+        } else {
+            v = binaryValue(pos, type);
+            pos += typeBytes(type);
+        }
+        return v;
+    };
     for (size_t e = 0; e < elements_.size(); ++e) {
         Element& el = elements_[e];
         el.dataBegin = pos;
@@ -215,24 +225,12 @@ void PlyDocument::walkData() {
             for (size_t k = 0; k < el.properties.size(); ++k) {
                 const Property& p = el.properties[k];
                 if (p.list) {
-                    double count;
-                    if (format_ == PlyFormat::Ascii) {
-                        asciiToken(count);
-                    } else {
-                        count = binaryValue(pos, p.countType);
-                        pos += typeBytes(p.countType);
-                    }
+                    const double count = next(p.countType);
                     if (count < 0 || std::floor(count) != count || count > 1e9)
                         fail("a list of " + std::to_string(count) + " items in element '" +
                              el.name + "'");
                     for (uint64_t i = 0; i < uint64_t(count); ++i) {
-                        double v;
-                        if (format_ == PlyFormat::Ascii) {
-                            asciiToken(v);
-                        } else {
-                            v = binaryValue(pos, p.type);
-                            pos += typeBytes(p.type);
-                        }
+                        const double v = next(p.type);
                         if (int(k) == listIndex) {
                             if (v < 0 || std::floor(v) != v)
                                 fail("face " + std::to_string(r) + " has the vertex index " +
@@ -242,14 +240,7 @@ void PlyDocument::walkData() {
                     }
                     record.push_back(0);
                 } else {
-                    double v;
-                    if (format_ == PlyFormat::Ascii) {
-                        asciiToken(v);
-                    } else {
-                        v = binaryValue(pos, p.type);
-                        pos += typeBytes(p.type);
-                    }
-                    record.push_back(v);
+                    record.push_back(next(p.type));
                 }
             }
             if (isVertex) {

@@ -45,6 +45,22 @@ void checkAssimpFaces(const aiScene* scene, const SourceLocation& loc, const std
     }
 }
 
+const aiScene* readTriangulated(Assimp::Importer& importer, const std::string& path,
+                                const SourceLocation& loc, const std::string& what) {
+    // Read without post-processing first: assimp's triangulation trusts the face indices, so
+    // they are checked before it runs (a damaged file would make it read out of bounds).
+    const aiScene* scene = importer.ReadFile(path, 0);
+    if (!scene)
+        throwSceneError(loc,
+                        "cannot read " + what + " '" + path + "': " + importer.GetErrorString());
+    checkAssimpFaces(scene, loc, path);
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
+    if (!scene)
+        throwSceneError(loc,
+                        "cannot read " + what + " '" + path + "': " + importer.GetErrorString());
+    return scene;
+}
+
 namespace {
 
 Mat4 toMat4(const aiMatrix4x4& m) {
@@ -194,18 +210,8 @@ void buildMeshFile(const BuildContext& ctx, Geometry& out) {
             loc, "cannot read mesh file '" + pathString + "': " +
                      (std::filesystem::exists(path, error) ? "it is not a file" : "no such file"));
 
-    // Read without post-processing first: assimp's triangulation trusts the face indices, so
-    // they are checked before it runs.
     Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(pathString, 0);
-    if (!scene)
-        throwSceneError(loc,
-                        "cannot read mesh file '" + pathString + "': " + importer.GetErrorString());
-    checkAssimpFaces(scene, loc, pathString);
-    scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
-    if (!scene)
-        throwSceneError(loc,
-                        "cannot read mesh file '" + pathString + "': " + importer.GetErrorString());
+    const aiScene* scene = readTriangulated(importer, pathString, loc, "mesh file");
     if (ctx.filesRead) ctx.filesRead->push_back(pathString);
     AssimpGeometry g = gatherAssimpScene(scene, true, loc, pathString);
     storeAssimpGeometry(ctx, std::move(g), loc, pathString, true, out);

@@ -275,18 +275,8 @@ void buildPlyMesh(const BuildContext& ctx, Geometry& out) {
     if (!header.problem.empty())
         throwSceneError(loc, "'" + pathString + "' is not a valid PLY file: " + header.problem);
 
-    // Read without post-processing first: assimp's triangulation trusts the face indices, so
-    // they are checked before it runs (a damaged file would make it read out of bounds).
     Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(pathString, 0);
-    if (!scene)
-        throwSceneError(loc,
-                        "cannot read PLY file '" + pathString + "': " + importer.GetErrorString());
-    checkAssimpFaces(scene, loc, pathString);
-    scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
-    if (!scene)
-        throwSceneError(loc,
-                        "cannot read PLY file '" + pathString + "': " + importer.GetErrorString());
+    const aiScene* scene = readTriangulated(importer, pathString, loc, "PLY file");
     if (ctx.filesRead) ctx.filesRead->push_back(pathString);
     if (!header.isPly)
         throwSceneError(loc,

@@ -12,6 +12,9 @@
 #include "core/scene/shapes.h"
 
 struct aiScene;
+namespace Assimp {
+class Importer;
+}
 
 namespace pbrt::shapes {
 
@@ -38,6 +41,10 @@ void buildDisk(const BuildContext& ctx, Geometry& out);
 // Every face index of every mesh below its vertex count (before triangulation, which trusts
 // them), else a SceneError at loc.
 void checkAssimpFaces(const aiScene* scene, const SourceLocation& loc, const std::string& path);
+// Reads the file, checks its faces, triangulates; a SceneError at loc ("cannot read <what>
+// '<path>': <assimp's message>") when assimp cannot.
+const aiScene* readTriangulated(Assimp::Importer& importer, const std::string& path,
+                                const SourceLocation& loc, const std::string& what);
 
 // A triangulated assimp scene's meshes as one object-space mesh.
 struct AssimpGeometry {
