@@ -7,6 +7,7 @@
 // back ends: Embree, OpenGL or the exact beam tracer) into a bundle of local vismaps; each
 // vertex's values come from its map (src/bake/bake_values.h) and are written into a copy of the
 // file (src/bake/mesh_document.h), everything else of the file kept.
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +15,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -199,7 +201,15 @@ std::string sceneText(const Options& o, const std::string& bundle, bool occluder
     return s.str();
 }
 
-// Runs the pbrt beside this executable; returns its exit status.
+volatile sig_atomic_t childPid = 0;
+
+void forwardSignal(int signal) {
+    if (childPid > 0) kill(static_cast<pid_t>(childPid), signal);
+}
+
+// Runs the pbrt beside this executable; returns its exit status. Ctrl-C reaches pbrt from the
+// terminal (it is in this process group) and stops it after the frames in flight, so this
+// process ignores SIGINT meanwhile; SIGTERM (a batch scheduler's) is passed on to pbrt.
 int runPbrt(const std::vector<std::string>& args, const std::string& cwd) {
     const fs::path self = fs::read_symlink("/proc/self/exe");
     const std::string pbrt = (self.parent_path() / "pbrt").string();
@@ -207,6 +217,8 @@ int runPbrt(const std::vector<std::string>& args, const std::string& cwd) {
     if (pid < 0)
         throw std::runtime_error(std::string("cannot start pbrt: ") + std::strerror(errno));
     if (pid == 0) {
+        std::signal(SIGINT, SIG_DFL);
+        std::signal(SIGTERM, SIG_DFL);
         if (chdir(cwd.c_str()) != 0) _exit(127);
         std::vector<char*> argv;
         argv.push_back(const_cast<char*>(pbrt.c_str()));
@@ -216,9 +228,18 @@ int runPbrt(const std::vector<std::string>& args, const std::string& cwd) {
         std::fprintf(stderr, "pbrt-bake: cannot run %s: %s\n", pbrt.c_str(), std::strerror(errno));
         _exit(127);
     }
+    childPid = pid;
+    struct sigaction ignore = {}, forward = {}, oldInt = {}, oldTerm = {};
+    ignore.sa_handler = SIG_IGN;
+    forward.sa_handler = forwardSignal;
+    sigaction(SIGINT, &ignore, &oldInt);
+    sigaction(SIGTERM, &forward, &oldTerm);
     int status = 0;
     while (waitpid(pid, &status, 0) < 0)
         if (errno != EINTR) throw std::runtime_error("waiting for pbrt failed");
+    sigaction(SIGINT, &oldInt, nullptr);
+    sigaction(SIGTERM, &oldTerm, nullptr);
+    childPid = 0;
     if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
     return WEXITSTATUS(status);
 }

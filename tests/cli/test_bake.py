@@ -581,6 +581,48 @@ class Resume(Scratch):
                          read_bytes(os.path.join(tmp, "third.ply")))
 
 
+    def test_ctrl_c_stops_the_bake_and_the_same_command_resumes_it(self):
+        """SIGINT to the process group (as Ctrl-C sends it): pbrt stops after the frames in
+        flight, pbrt-bake writes nothing and says how to resume; the same command then renders
+        the rest and writes the bytes of an uninterrupted bake."""
+        import signal
+        import time
+        tmp = self.scratch()
+        grid = []
+        n = 120
+        for j in range(n):
+            for i in range(n):
+                x, z = -1 + 2 * i / (n - 1), -1 + 2 * j / (n - 1)
+                grid.append((x, 0.2 * math.sin(6 * x) * math.cos(5 * z), z))
+        faces = []
+        for j in range(n - 1):
+            for i in range(n - 1):
+                a = j * n + i
+                faces += [[a, a + n, a + 1], [a + 1, a + n, a + n + 1]]
+        write_ply(os.path.join(tmp, "g.ply"), grid, faces)
+        bake(tmp, "g.ply", "whole.ply", "--threads", "1")
+        args = [BAKE, "--quiet", "--threads", "1", "--keep-maps",
+                "g.vismaps", "g.ply", "-o", "resumed.ply"]
+        proc = subprocess.Popen(args, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True, start_new_session=True)
+        # Stop it once the first chunk is on disk: a partial bundle to resume from.
+        bundle = os.path.join(tmp, "g.vismaps")
+        deadline = time.time() + 120
+        while time.time() < deadline and proc.poll() is None:
+            if os.path.isdir(bundle) and any(f.endswith(".chunk") for f in os.listdir(bundle)):
+                break
+            time.sleep(0.02)
+        os.killpg(proc.pid, signal.SIGINT)
+        out, err = proc.communicate(timeout=120)
+        self.assertEqual(proc.returncode, 130, err)
+        self.assertIn("the same command resumes from g.vismaps", err)
+        self.assertFalse(os.path.exists(os.path.join(tmp, "resumed.ply")))
+        r = run(args, tmp)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(read_bytes(os.path.join(tmp, "whole.ply")),
+                         read_bytes(os.path.join(tmp, "resumed.ply")))
+
+
 class Bunny(Scratch):
     def test_the_bunny_through_pbrt_bake_equals_pbrt_and_pbrt_vismap_ply(self):
         tmp = self.scratch()
