@@ -589,7 +589,7 @@ class Resume(Scratch):
         import time
         tmp = self.scratch()
         grid = []
-        n = 120
+        n = 60
         for j in range(n):
             for i in range(n):
                 x, z = -1 + 2 * i / (n - 1), -1 + 2 * j / (n - 1)
