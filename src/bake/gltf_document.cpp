@@ -4,6 +4,7 @@
 // (float, one attribute per coefficient). Their data is appended to the binary chunk of a .glb,
 // or to a new buffer file beside a .gltf (named after it, .bin). Everything else of the document
 // is kept (its JSON re-written compactly, numbers as written).
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -419,7 +420,9 @@ void appendFloats(std::string& bin, const std::vector<float>& values) {
 void GltfDocument::write(const std::string& path, const std::vector<VertexBake>& values,
                          const BakeOutputs& outputs, std::vector<std::string>& notes) const {
     Json doc = doc_;
-    const bool toGlb = fs::path(path).extension() == ".glb";
+    std::string extension = fs::path(path).extension().string();
+    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool toGlb = extension == ".glb";
     if (toGlb != binary_)
         throw std::runtime_error("a " + std::string(binary_ ? ".glb" : ".gltf") +
                                  " is written as " + (binary_ ? ".glb" : ".gltf"));

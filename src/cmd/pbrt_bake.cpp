@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -248,7 +249,9 @@ int run(const Options& o) {
     const auto start = std::chrono::steady_clock::now();
     std::unique_ptr<pbrt::bake::MeshDocument> doc = pbrt::bake::openMeshDocument(o.input);
     const std::vector<std::string> writable = doc->writableExtensions();
-    const std::string outExt = fs::path(o.output).extension().string();
+    std::string outExt = fs::path(o.output).extension().string();
+    std::transform(outExt.begin(), outExt.end(), outExt.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (std::find(writable.begin(), writable.end(), outExt) == writable.end())
         throw Usage("'" + o.output + "': " + o.input + " is written as " + writable[0] +
                     " (pbrt-bake writes the values into a copy of the input's format)");
