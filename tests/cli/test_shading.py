@@ -330,7 +330,10 @@ class PrtTool(unittest.TestCase):
                     self.assertAlmostEqual(c, 1.0, places=5)
             r = subprocess.run([PBRT_PRT, "info", prt], capture_output=True, text=True)
             self.assertEqual(r.returncode, 0, r.stderr)
-            self.assertIn("4", r.stdout)
+            # The file holds the four vertices, order 3 (nine coefficients each).
+            self.assertIn("basis sh order 3 (9 coefficients)", r.stdout)
+            self.assertIn("vertices: 4 (indices 0 .. 3)", r.stdout)
+            self.assertIn("stored values per vertex: min 9, mean 9, max 9", r.stdout)
             # Haar needs global cube maps: the local ones are refused, naming the file.
             r = subprocess.run([PBRT_PRT, "transfer", "--haar", "-o", prt] + maps,
                                capture_output=True, text=True)

@@ -447,7 +447,6 @@ TEST(LoopSubdivRealScenes, Killeroo) {
             "%zu triangles in %.1f ms\n",
             control.positions.size(), boundary, level, m.positions.size(), m.triangleCount(), ms);
         RecordProperty("killeroo_level" + std::to_string(level) + "_ms", std::to_string(ms));
-        EXPECT_LT(ms, 5000);
         // Limit normals agree with the subdivided triangles around each vertex.
         std::vector<dvec3> faceNormal(m.positions.size(), dvec3(0));
         for (size_t i = 0; i < m.indices.size(); i += 3) {

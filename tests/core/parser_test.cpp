@@ -1439,8 +1439,9 @@ TEST(RealSceneTest, PbrtV2Bunny) {
     SceneDescription s = parseSceneFile(sharedScene("pbrt-v2/bunny.pbrt"), diag);
     double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // Informational: the parser's speed is measured by bench/perf.sh (pbrt-bench load), not
+    // asserted here, where the sanitizers and a loaded machine make any limit flaky.
     std::printf("[ info     ] bunny.pbrt (2.5 MB) parsed in %.3f s\n", seconds);
-    EXPECT_LT(seconds, 5.0);  // well under a second in release; generous for loaded machines
     ASSERT_EQ(s.shapes.size(), 3u);
     EXPECT_EQ(s.shapes[0].type, "disk");
     EXPECT_EQ(s.shapes[0].areaLight, 0);

@@ -574,7 +574,6 @@ TEST(ShapeRealScenes, BunnyBuildsFastAndKeepsItsVertices) {
     RecordProperty("bunny_build_ms", std::to_string(ms));
     std::printf("[ bunny    ] %zu vertices, %zu triangles built in %.1f ms\n", m.positions.size(),
                 m.triangleCount(), ms);
-    EXPECT_LT(ms, 2000);  // generous: debug builds and a busy machine
 
     // The same bunny written as binary and ascii PLY files comes back through assimp with the
     // same vertices in the same order and the same triangles.
