@@ -24,6 +24,7 @@ class ObjDocument : public MeshDocument {
     std::string path_, bytes_;
     std::vector<size_t> vertexLineEnd_;  // offset of the end of each `v` line's numbers
     std::vector<bool> hasColour_;
+    std::vector<bool> hasWeight_;  // `v x y z w`
 };
 
 ObjDocument::ObjDocument(const std::string& path) : path_(path), bytes_(readWholeFile(path)) {
@@ -54,7 +55,10 @@ ObjDocument::ObjDocument(const std::string& path) : path_(path), bytes_(readWhol
             }
             if (numbers.size() < 3) fail("a vertex needs x y z");
             mesh_.positions.push_back({numbers[0], numbers[1], numbers[2]});
+            // x y z r g b: colours of its own, kept. x y z w: colours after a w would be read
+            // as something else; such vertices are left as they are, too.
             hasColour_.push_back(numbers.size() >= 6);
+            hasWeight_.push_back(numbers.size() == 4);
             size_t numbersEnd = line.find('#');
             if (numbersEnd == std::string::npos) numbersEnd = line.size();
             while (numbersEnd > 0 && std::isspace(static_cast<unsigned char>(line[numbersEnd - 1])))
@@ -96,11 +100,18 @@ void ObjDocument::write(const std::string& path, const std::vector<VertexBake>& 
         notes.push_back(
             "OBJ keeps ambient occlusion as vertex colours only: write .ply or .glb "
             "for the float AO, the bent normals and the transfer vectors");
-    size_t coloured = 0;
-    for (bool c : hasColour_) coloured += c;
+    size_t coloured = 0, weighted = 0;
+    for (size_t v = 0; v < hasColour_.size(); ++v) {
+        coloured += hasColour_[v];
+        weighted += hasWeight_[v];
+    }
     if (coloured > 0)
         notes.push_back(std::to_string(coloured) +
                         " vertices have colours of their own: they are kept, without AO");
+    if (weighted > 0)
+        notes.push_back(std::to_string(weighted) +
+                        " vertices have a w coordinate (v x y z w), after which no colour can "
+                        "follow: they are kept, without AO");
     std::string out;
     out.reserve(bytes_.size() + 16 * values.size());
     size_t copied = 0;
@@ -108,7 +119,7 @@ void ObjDocument::write(const std::string& path, const std::vector<VertexBake>& 
     for (size_t v = 0; v < vertexLineEnd_.size(); ++v) {
         out.append(bytes_, copied, vertexLineEnd_[v] - copied);
         copied = vertexLineEnd_[v];
-        if (!outputs.colour || hasColour_[v]) continue;
+        if (!outputs.colour || hasColour_[v] || hasWeight_[v]) continue;
         const float grey = static_cast<float>(std::min(1.0, std::max(0.0, values[v].ao)));
         const auto r = std::to_chars(buf, buf + sizeof buf, grey);
         for (int c = 0; c < 3; ++c) {
