@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""The hardware path, cross-checked: the OpenGL hemicube integrators (EGL and OSMesa, Mesa
-llvmpipe here) against Embree on every per-vertex scene of scenes/ and on the shared bunny and
+"""The hardware path, cross-checked: the OpenGL hemicube integrators (EGL and OSMesa; Mesa
+llvmpipe on the project's machines, the card's driver on a GPU machine) against Embree on every per-vertex scene of scenes/ and on the shared bunny and
 killeroo, at 32x32 per face: at least 99.9% of texels identical, the cosine-weighted visible
 fraction within 2e-3 at every vertex, and every differing texel on an occluder silhouette.
 
@@ -64,7 +64,11 @@ class CrossCheck(unittest.TestCase):
             # The GL run traced no ray and built no accelerator; it names its renderer.
             self.assertEqual(out["gl"]["rays_traced"], 0)
             self.assertFalse(out["gl"]["accelerator_built"])
-            self.assertIn("llvmpipe", out["gl"]["gl_renderer"])
+            # Whatever card renders it (llvmpipe on the project's machines, a GPU's driver where
+            # one is lent) must pass the same checks; the report names it.
+            renderer = out["gl"]["gl_renderer"]
+            self.assertTrue(renderer.strip(), out["gl"])
+            print("%s: GL renderer %s" % (os.path.basename(scene), renderer))
             self.assertEqual(out["gl"]["texels_computed"], out["rt"]["texels_computed"])
             r = run([VISMAP, "diff", "--max-texels", "1000000000", "--max-fraction-diff",
                      "2e-3", os.path.join(tmp, "gl"), os.path.join(tmp, "rt")])
