@@ -310,12 +310,15 @@ void PlyDocument::write(const std::string& path, const std::vector<VertexBake>& 
     // The comment goes after the format line: some readers (assimp) take a comment among an
     // element's properties for the end of the element.
     const size_t afterFormat = bytes_.find('\n', bytes_.find("\nformat ") + 1) + 1;
+    // The new header lines end as the file's do (a header written on Windows ends in CR LF).
+    const std::string eol = bytes_.compare(0, 5, "ply\r\n") == 0 ? "\r\n" : "\n";
     std::string out = bytes_.substr(0, afterFormat);
     out += "comment pbrt-bake: ao = " + outputs.weighting +
            "-weighted unoccluded fraction; bent normal = cosine-weighted mean unoccluded "
-           "direction\n";
+           "direction" +
+           eol;
     out += bytes_.substr(afterFormat, vertex.headerLineEnd - afterFormat);
-    for (const auto& a : added) out += "property " + a.first + " " + a.second + "\n";
+    for (const auto& a : added) out += "property " + a.first + " " + a.second + eol;
     out += bytes_.substr(vertex.headerLineEnd, vertex.dataBegin - vertex.headerLineEnd);
     const bool big = format_ == PlyFormat::BinaryBig;
     char buf[32];
