@@ -119,7 +119,7 @@ VertexBake bakeVertexFile(const std::string& bytes, const std::string& name, AoW
         return bakeVertex(decodeVismap(bytes, name), weighting, shOrder);
     const int R = static_cast<int>(h.width);
     std::shared_ptr<const BentTable> table = bentTable(R);
-    const VismapSummary summary = summarizeVismap(bytes, name);  // checks the streams
+    const VismapSummary summary = summarizeVismap(bytes, info, name);  // checks the streams
     VertexBake out;
     out.ao = weighting == AoWeighting::Cosine ? summary.fractions.cosineWeighted
                                               : summary.fractions.visible;

@@ -324,7 +324,7 @@ GltfDocument::GltfDocument(const std::string& path) : path_(path) {
     }
     std::vector<bool> baked(meshes->items.size(), false);
     bool allNormals = true;
-    size_t skippedPrimitives = 0;
+    size_t skippedPrimitives = 0, repeated = 0;
     for (const auto& [meshIndex, matrix] : placements) {
         if (meshIndex >= meshes->items.size())
             fail("mesh " + std::to_string(meshIndex) + " does not exist");
@@ -333,6 +333,7 @@ GltfDocument::GltfDocument(const std::string& path) : path_(path) {
         if (!prims) continue;
         const bool first = !baked[meshIndex];
         baked[meshIndex] = true;
+        repeated += !first;
         const glm::dmat3 m3(matrix);
         const double det = glm::determinant(m3);
         if (!std::isfinite(det) || det == 0) fail("a node transform is singular");
@@ -401,13 +402,22 @@ GltfDocument::GltfDocument(const std::string& path) : path_(path) {
         }
     }
     skippedPrimitives_ = skippedPrimitives;
+    if (!allNormals && !mesh_.normals.empty())
+        readNotes_.push_back(
+            "some primitives have no NORMAL: the area-weighted normals are "
+            "used for every vertex");
     if (!allNormals) mesh_.normals.clear();
-    for (const glm::dvec3& n : mesh_.normals)
-        if (!(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z)) ||
-            n == glm::dvec3(0.0)) {
-            mesh_.normals.clear();
-            break;
-        }
+    keepUsableNormals();
+    size_t unplaced = 0;
+    for (bool b : baked) unplaced += !b;
+    if (unplaced)
+        readNotes_.push_back(std::to_string(unplaced) +
+                             " mesh(es) are placed by no node of the default scene: not baked "
+                             "and not occluding");
+    if (repeated)
+        readNotes_.push_back(std::to_string(repeated) +
+                             " further placement(s) of meshes that several nodes use occlude "
+                             "but are not baked: a mesh holds its first placement's values");
     if (mesh_.positions.empty()) fail("no triangle primitives in the default scene");
 }
 

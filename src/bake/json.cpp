@@ -269,10 +269,6 @@ struct Parser {
     }
 };
 
-void writeString(const std::string& s, std::string& out) {
-    out += jsonQuote(s);
-}
-
 void write(const Json& v, std::string& out) {
     switch (v.type) {
         case Json::Type::Null:
@@ -283,7 +279,7 @@ void write(const Json& v, std::string& out) {
             out += v.text;
             break;
         case Json::Type::String:
-            writeString(v.text, out);
+            out += jsonQuote(v.text);
             break;
         case Json::Type::Array:
             out += '[';
@@ -297,7 +293,7 @@ void write(const Json& v, std::string& out) {
             out += '{';
             for (size_t k = 0; k < v.fields.size(); ++k) {
                 if (k) out += ',';
-                writeString(v.fields[k].first, out);
+                out += jsonQuote(v.fields[k].first);
                 out += ':';
                 write(v.fields[k].second, out);
             }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -38,6 +39,20 @@ std::string readWholeFile(const std::string& path) {
 
 void writeWholeFile(const std::string& path, const std::string& bytes) {
     writeFileAtomically(path, bytes);
+}
+
+void MeshDocument::keepUsableNormals() {
+    for (size_t v = 0; v < mesh_.normals.size(); ++v) {
+        const glm::dvec3& n = mesh_.normals[v];
+        if (!(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z)) ||
+            n == glm::dvec3(0.0)) {
+            readNotes_.push_back("the normal of vertex " + std::to_string(v) +
+                                 " is zero or not finite: the area-weighted normals are used "
+                                 "for every vertex instead of the file's");
+            mesh_.normals.clear();
+            return;
+        }
+    }
 }
 
 glm::dvec3 toObjectDirection(const BakeMesh& mesh, size_t vertex, const glm::dvec3& d) {

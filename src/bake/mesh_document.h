@@ -51,9 +51,17 @@ class MeshDocument {
     // the caller should tell the user (what a format cannot hold). Throws std::runtime_error.
     virtual void write(const std::string& path, const std::vector<VertexBake>& values,
                        const BakeOutputs& outputs, std::vector<std::string>& notes) const = 0;
+    // What reading found that the user should know before the bake (what is not baked as the
+    // file says: normals not used, meshes not placed, ...).
+    const std::vector<std::string>& readNotes() const { return readNotes_; }
 
   protected:
+    // Keeps mesh_.normals only if every one is finite and non-zero; otherwise clears them (the
+    // renderer's area-weighted normals are used) and says so in readNotes_.
+    void keepUsableNormals();
+
     BakeMesh mesh_;
+    std::vector<std::string> readNotes_;
 };
 
 // Opens a .ply, .obj, .gltf or .glb file (by its extension). Throws std::runtime_error naming

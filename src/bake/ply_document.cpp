@@ -260,14 +260,7 @@ void PlyDocument::walkData() {
         if (i >= mesh_.positions.size())
             fail("a face uses vertex " + std::to_string(i) + ", but there are only " +
                  std::to_string(mesh_.positions.size()) + " vertices");
-    for (size_t v = 0; v < mesh_.normals.size(); ++v) {
-        const glm::dvec3& n = mesh_.normals[v];
-        if (!(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z)) ||
-            n == glm::dvec3(0.0)) {
-            mesh_.normals.clear();  // the renderer's area-weighted normals instead
-            break;
-        }
-    }
+    keepUsableNormals();
 }
 
 void putBinary(std::string& out, double v, const std::string& type, bool big) {

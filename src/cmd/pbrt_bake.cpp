@@ -255,6 +255,8 @@ int run(const Options& o) {
     if (std::find(writable.begin(), writable.end(), outExt) == writable.end())
         throw Usage("'" + o.output + "': " + o.input + " is written as " + writable[0] +
                     " (pbrt-bake writes the values into a copy of the input's format)");
+    for (const std::string& note : doc->readNotes())
+        std::cerr << "pbrt-bake: note: " << o.input << ": " << note << "\n";
     const pbrt::bake::BakeMesh& mesh = doc->mesh();
     if (mesh.triangles.empty()) throw std::runtime_error(o.input + ": no faces to bake");
 

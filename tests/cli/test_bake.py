@@ -501,6 +501,8 @@ class RoundTrips(Scratch):
             out_name = name.replace("model", "model_ao")
             r = bake(tmp, src, out_name, "--sh", "2")
             self.assertEqual(r.returncode, 0, r.stderr)
+            # The cube's second placement occludes and is not baked: said, not silent.
+            self.assertIn("1 further placement(s) of meshes that several nodes use", r.stderr)
             before, bbuf = self.read_gltf(src)
             after, abuf = self.read_gltf(os.path.join(tmp, out_name))
             for key in before:
@@ -649,6 +651,8 @@ class Bunny(Scratch):
         self.assertTrue(np.array_equal(ao[framed], expected[framed]))
         self.assertTrue(np.all(ao[~framed] == 1.0))
         self.assertIn("1113 of 35947 vertices got no frame", r.stderr)
+        # pbrt-vismap ply writes 0 0 0 as the normal of those: the file's normals are not used.
+        self.assertIn("the normal of vertex 8 is zero or not finite", r.stderr)
 
 
 class Errors(Scratch):

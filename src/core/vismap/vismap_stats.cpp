@@ -220,7 +220,11 @@ int64_t fractionalTexels(const Vismap& map) {
 }
 
 VismapSummary summarizeVismap(const std::string& bytes, const std::string& name) {
-    const VismapFileInfo info = inspectVismap(bytes, name);
+    return summarizeVismap(bytes, inspectVismap(bytes, name), name);
+}
+
+VismapSummary summarizeVismap(const std::string& bytes, const VismapFileInfo& info,
+                              const std::string& name) {
     const VismapHeader& h = info.header;
     if (h.frameType == VismapFrameType::Local &&
         h.texelEncoding != VismapTexelEncoding::CoverageFloat) {

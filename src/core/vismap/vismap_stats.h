@@ -43,6 +43,9 @@ struct VismapSummary {
     int64_t fractionalTexels = 0;
 };
 VismapSummary summarizeVismap(const std::string& bytes, const std::string& name);
+// The same for bytes inspectVismap has already checked (info is its result): no second CRC.
+VismapSummary summarizeVismap(const std::string& bytes, const VismapFileInfo& info,
+                              const std::string& name);
 
 // The weight tables of a resolution stay built while someone holds them: a tool reading
 // thousands of maps of one resolution holds them for its life.
