@@ -10,7 +10,7 @@
 #                  fuzz_scene_geometry (default: all three)
 #   --jobs N       build parallelism (default: nproc; PBRT_FUZZ_JOBS also sets it)
 #   --skip-code N  exit status when clang++ or its libFuzzer runtime is missing (default 0;
-#                  ctest passes 77, its SKIP_RETURN_CODE)
+#                  ctest passes 77, its SKIP_RETURN_CODE); 1 where PBRT_REQUIRE_ALL is set
 #
 # Environment: PBRT_FUZZ_CXX (default clang++, then clang++-14), PBRT_SHARED_SCENES_DIR (default
 # ../shared/scenes), PBRT_FUZZ_RUNS_PER_PROCESS (default 200000; see below).
@@ -58,8 +58,13 @@ shared_scenes="${PBRT_SHARED_SCENES_DIR:-$root/../shared/scenes}"
 
 # --- clang++ with libFuzzer, or skip ---------------------------------------------------------
 skip() {
+  if [ -n "${PBRT_REQUIRE_ALL:-}" ] && [ "${PBRT_REQUIRE_ALL}" != 0 ]; then
+    echo "fuzz.sh: clang++ with libFuzzer not found ($1), and PBRT_REQUIRE_ALL is set: install" \
+      "clang and libclang-rt-14-dev (scripts/install-deps.sh)" >&2
+    exit 1
+  fi
   echo "fuzz.sh: skipped: clang++ with libFuzzer not found ($1); install clang and" \
-    "libclang-rt-14-dev (scripts/install-deps.sh)"
+    "libclang-rt-14-dev (scripts/install-deps.sh); PBRT_REQUIRE_ALL=1 makes this a failure"
   exit "$skip_code"
 }
 cxx="${PBRT_FUZZ_CXX:-}"

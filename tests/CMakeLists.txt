@@ -131,6 +131,7 @@ file(GLOB prt_test_sources CONFIGURE_DEPENDS prt/*_test.cpp)
 add_executable(prt_tests ${prt_test_sources})
 target_link_libraries(prt_tests PRIVATE pbrt_prt pbrt_shading pbrt_core GTest::gtest GTest::gtest_main)
 target_compile_options(prt_tests PRIVATE ${PBRT_WARNING_FLAGS})
+target_include_directories(prt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(prt_tests PRIVATE
   PBRT_SHARED_SCENES_DIR="${PBRT_SHARED_SCENES_DIR}")
 gtest_discover_tests(prt_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
@@ -148,7 +149,8 @@ set_tests_properties(cli_cluster PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_VISMAP=$<TARGET_FILE:pbrt-vismap>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 # A real single-node Slurm (slurm-wlm, munge) on loopback running a four-shard job array of
-# scripts/slurm-sequence.sh; exit 77 (skipped, with the reason) where it cannot start.
+# scripts/slurm-sequence.sh; exit 77 (skipped, with the reason) where a prerequisite is missing
+# (a failure under PBRT_REQUIRE_ALL).
 add_test(NAME cluster_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cluster_slurm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS cli RUN_SERIAL TRUE)

@@ -15,6 +15,8 @@ import tempfile
 import time
 import unittest
 
+from prerequisites import skip_or_fail
+
 PBRT = os.environ["PBRT"]
 SOURCE = os.environ["PBRT_SOURCE_DIR"]
 TERRAIN = os.path.join(SOURCE, "scenes", "geometry", "terrain.pbrt")
@@ -186,7 +188,7 @@ class Reliability(unittest.TestCase):
         r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", d],
                            capture_output=True, text=True)
         if r.returncode != 0:
-            self.skipTest("cannot mount a small tmpfs here: " + r.stderr.strip())
+            skip_or_fail(self, "cannot mount a small tmpfs here: " + r.stderr.strip())
         try:
             r = run([PBRT, "--quiet", "--threads", "1", self.scene], d)
             self.assertEqual(r.returncode, 1, r.stderr)

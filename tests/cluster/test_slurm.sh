@@ -3,7 +3,10 @@
 # the end): a four-task job array of scripts/slurm-sequence.sh over the bundled terrain's first
 # 200 vertices, then pbrt-vismap verify and a byte-for-byte comparison with a single run; then
 # the array again, which resumes (nothing left to render), and a damaged shard repaired by a
-# rerun. Exit 77 (ctest: skipped) with the reason where Slurm cannot be started.
+# rerun. Exit 77 (ctest: skipped) with the reason where a prerequisite is missing (not root, Slurm
+# or munge not installed), a failure instead where PBRT_REQUIRE_ALL is set (CI and the project's
+# machines, where scripts/install-deps.sh installs them). Daemons that do not start with the
+# configuration written here, or a node that does not come up, are failures everywhere.
 #
 # usage: test_slurm.sh BUILD_DIR SOURCE_DIR
 set -u
@@ -13,7 +16,11 @@ pbrt=$build/bin/pbrt
 vismap=$build/bin/pbrt-vismap
 
 skip() {
-  echo "SKIPPED: $*"
+  if [ -n "${PBRT_REQUIRE_ALL:-}" ] && [ "${PBRT_REQUIRE_ALL}" != 0 ]; then
+    echo "FAILED: $* (PBRT_REQUIRE_ALL is set, so a missing prerequisite fails)"
+    exit 1
+  fi
+  echo "SKIPPED: $* (PBRT_REQUIRE_ALL=1 makes this a failure)"
   exit 77
 }
 fail() {
@@ -55,7 +62,7 @@ dd if=/dev/urandom of="$T/munge/munge.key" bs=1024 count=1 status=none
 chmod 400 "$T/munge/munge.key"
 munged --force --key-file="$T/munge/munge.key" --socket="$T/munge/munge.socket" \
   --pid-file="$T/munge/munged.pid" --log-file="$T/munge.log" \
-  --seed-file="$T/munge/seed" >/dev/null 2>&1 || skip "munged does not start: $(tail -3 "$T/munge.log" 2>/dev/null)"
+  --seed-file="$T/munge/seed" >/dev/null 2>&1 || fail "munged does not start: $(tail -3 "$T/munge.log" 2>/dev/null)"
 
 ports=$(python3 -c 'import socket
 s=[socket.socket() for _ in range(2)]
@@ -93,14 +100,14 @@ NodeName=localhost NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=test Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF=$T/slurm.conf
-slurmctld -f "$SLURM_CONF" >/dev/null 2>&1 || skip "slurmctld does not start: $(tail -3 "$T/slurmctld.log" 2>/dev/null)"
-slurmd -f "$SLURM_CONF" -N localhost >/dev/null 2>&1 || skip "slurmd does not start: $(tail -3 "$T/slurmd.log" 2>/dev/null)"
-for _ in $(seq 60); do
+slurmctld -f "$SLURM_CONF" >/dev/null 2>&1 || fail "slurmctld does not start: $(tail -3 "$T/slurmctld.log" 2>/dev/null)"
+slurmd -f "$SLURM_CONF" -N localhost >/dev/null 2>&1 || fail "slurmd does not start: $(tail -3 "$T/slurmd.log" 2>/dev/null)"
+for _ in $(seq 240); do
   state=$(sinfo -h -o %t 2>/dev/null | head -1)
   [ "$state" = idle ] && break
   sleep 0.5
 done
-[ "$state" = idle ] || skip "the Slurm node did not come up (state '${state:-none}'): $(tail -3 "$T/slurmd.log" 2>/dev/null)"
+[ "$state" = idle ] || fail "the Slurm node did not come up (state '${state:-none}'): $(tail -3 "$T/slurmd.log" 2>/dev/null)"
 
 scene=$src/scenes/default.pbrt
 frames=0:200

@@ -17,6 +17,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/scene/shapes.h"
+#include "support/prerequisites.h"
 
 namespace pbrt {
 namespace {
@@ -418,7 +419,7 @@ TEST(LoopSubdivRealScenes, Killeroo) {
     const std::string path =
         std::string(PBRT_SHARED_SCENES_DIR) + "/pbrt-v2/geometry/killeroo.pbrt";
     std::ifstream in(path);
-    if (!in) GTEST_SKIP() << "no " << path;
+    if (!in) PBRT_SKIP_OR_FAIL("no " << path);
     ControlMesh control;
     std::vector<double> p = testing::firstShapeNumbers(path, "P");
     for (size_t i = 0; i + 2 < p.size(); i += 3)

@@ -18,6 +18,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/scene/shapes.h"
+#include "support/prerequisites.h"
 
 namespace pbrt {
 namespace {
@@ -555,7 +556,7 @@ TEST(ShapeBuildGeometry, UndefinedObjectIsAnError) {
 TEST(ShapeRealScenes, BunnyBuildsFastAndKeepsItsVertices) {
     const std::string path = std::string(PBRT_SHARED_SCENES_DIR) + "/pbrt-v2/geometry/bunny.pbrt";
     std::ifstream in(path);
-    if (!in) GTEST_SKIP() << "no " << path;
+    if (!in) PBRT_SKIP_OR_FAIL("no " << path);
     ShapeDesc d =
         shape("trianglemesh",
               {numbers("point", "P", testing::firstShapeNumbers(path, "P")),

@@ -24,6 +24,7 @@
 #include "core/scene/shapes.h"
 #include "gl/gl_context.h"
 #include "gl/gl_hemicube_integrator.h"
+#include "support/prerequisites.h"
 
 namespace pbrt {
 namespace {
@@ -124,7 +125,7 @@ class GlHemicubeBunnyTest : public ::testing::TestWithParam<BunnyCase> {};
 
 TEST_P(GlHemicubeBunnyTest, CulledMapsEqualUnculledAndDrawFewerTriangles) {
     const std::string path = std::string(PBRT_SHARED_SCENES_DIR) + "/pbrt-v2/geometry/bunny.pbrt";
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is missing";
+    if (!std::filesystem::exists(path)) PBRT_SKIP_OR_FAIL(path << " is missing");
     Diagnostics quiet([](const std::string&) {});
     SceneDescription description = parseSceneString(
         "WorldBegin\nInclude \"" + path + "\"\nWorldEnd\n", "gl_hemicube_test.pbrt", quiet);

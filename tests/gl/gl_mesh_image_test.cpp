@@ -8,7 +8,7 @@
 // (landscape and portrait), with non-default fovs, a frame aspect ratio, an off-centre screen
 // window and cameras turned by LookAt, so an axis flip, a transposition or an aspect error
 // fails (checked directly: the mirrored images do fail the comparison). Runs on EGL and OSMesa;
-// skipped, saying why, where a back end cannot start.
+// skipped, saying why, where a back end cannot start (a failure under PBRT_REQUIRE_ALL).
 #include "gl/gl_mesh_image.h"
 
 #include <algorithm>
@@ -24,6 +24,7 @@
 
 #include "core/plugin/plugin_registry.h"
 #include "gl/gl_context.h"
+#include "support/prerequisites.h"
 
 namespace pbrt {
 namespace {
@@ -298,10 +299,10 @@ class GlMeshImageTest : public ::testing::TestWithParam<GlBackend> {
         std::string report;
         context_ = GlContext::create(GetParam(), &report);
         if (!context_)
-            GTEST_SKIP() << "no " << glBackendName(GetParam())
-                         << " GL context could be made here, so the GL mesh image is not "
-                            "tested on it:\n"
-                         << report;
+            PBRT_SKIP_OR_FAIL("no " << glBackendName(GetParam())
+                                    << " GL context could be made here, so the GL mesh image is "
+                                       "not tested on it:\n"
+                                    << report);
     }
     void TearDown() override { context_.reset(); }
     std::unique_ptr<GlContext> context_;

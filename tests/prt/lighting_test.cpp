@@ -18,6 +18,7 @@
 #include "prt/sh.h"
 #include "prt_test_util.h"
 #include "shading/light.h"
+#include "support/prerequisites.h"
 
 namespace pbrt::prt {
 namespace {
@@ -196,7 +197,7 @@ TEST(LightingTest, RotationMatrix) {
 TEST(LightingTest, KeepLargestErrorFallsOnGrace) {
     const std::string path =
         std::string(PBRT_SHARED_SCENES_DIR) + "/pbrt-v2/textures/grace_latlong.exr";
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+    if (!std::filesystem::exists(path)) PBRT_SKIP_OR_FAIL(path << " is absent");
     Environment env;
     env.latlong = readEXR(path);
     const int r = 32;
