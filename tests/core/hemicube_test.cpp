@@ -1,5 +1,6 @@
 #include "core/hemicube/hemicube.h"
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -662,42 +663,126 @@ reference::UnoccludedFraction hemicubeFractions(const Occluded& blocked, int r,
     return {cosine.value(), solid.value() / (2 * kPi)};
 }
 
-// Both fractions from a midpoint rule in (theta, phi) about `normal` (basis x, y, z).
-reference::UnoccludedFraction sphericalFractions(const Occluded& blocked, int n,
-                                                 const HemicubeFrame& frame = HemicubeFrame{}) {
-    Sum cosine, solid;
-    double dt = (kPi / 2) / n, dp = (2 * kPi) / (4 * n);
-    for (int a = 0; a < n; ++a) {
-        double theta = (a + 0.5) * dt, st = std::sin(theta), ct = std::cos(theta);
-        for (int b = 0; b < 4 * n; ++b) {
-            double phi = (b + 0.5) * dp;
-            Vec3 d = frame.toWorld({st * std::cos(phi), st * std::sin(phi), ct});
-            if (blocked(d)) continue;
-            cosine.add(ct * st * dt * dp / kPi);
-            solid.add(st * dt * dp / (2 * kPi));
-        }
+// Both fractions of the directions `blocked` leaves open, bracketed: cells are split in four
+// while their 3x3 probes (corners, edge midpoints, centre) disagree, to a fixed depth; a cell
+// whose probes agree counts as wholly open or wholly blocked, and the cells still mixed at the
+// last level make the width of the bracket. That is exact for these occluders when every
+// boundary that crosses a cell moves one of its probes: their boundaries are cones and planes
+// through the vertex, which curve on scales far above the finest cells (below 1e-4 rad). So the
+// closed forms are held to a width the test derives, not to a tolerance fitted to its output.
+struct Bracket {
+    Sum cosineOpen, solidOpen, cosineMixed, solidMixed;
+    double cosineLow() const { return cosineOpen.value(); }
+    double cosineHigh() const { return cosineOpen.value() + cosineMixed.value(); }
+    double solidLow() const { return solidOpen.value(); }
+    double solidHigh() const { return solidOpen.value() + solidMixed.value(); }
+};
+
+template <class Cell>
+void refine(const Cell& cell, const Occluded& blocked, int depth, Bracket* b) {
+    int blockedProbes = 0;
+    for (double u : {0.0, 0.5, 1.0})
+        for (double v : {0.0, 0.5, 1.0}) blockedProbes += blocked(cell.probe(u, v)) ? 1 : 0;
+    if (blockedProbes == 9) return;
+    if (blockedProbes == 0) {
+        b->cosineOpen.add(cell.cosine());
+        b->solidOpen.add(cell.solid());
+        return;
     }
-    return {cosine.value(), solid.value()};
+    if (depth == 0) {
+        b->cosineMixed.add(cell.cosine());
+        b->solidMixed.add(cell.solid());
+        return;
+    }
+    for (const Cell& child : cell.children()) refine(child, blocked, depth - 1, b);
 }
 
-void expectFractions(const reference::UnoccludedFraction& got,
-                     const reference::UnoccludedFraction& want, double eps,
-                     const std::string& what) {
-    EXPECT_NEAR(got.cosineWeighted, want.cosineWeighted, eps) << what << " (cosine-weighted)";
-    EXPECT_NEAR(got.unweighted, want.unweighted, eps) << what << " (unweighted)";
+// A texel (i, j) of an R x R face, R even so that the horizon is a texel edge: the exact weights
+// of the library's closed forms at any resolution, the children the texels of resolution 2R.
+struct HemicubeCell {
+    const HemicubeFrame* frame;
+    CubeFace face;
+    int i, j, r;
+    Vec3 probe(double u, double v) const {
+        return glm::normalize(frame->toWorld(cubeFaceDirection(face, (i + u) / r, (j + v) / r)));
+    }
+    double cosine() const { return texelCosineWeight(face, i, j, r); }
+    double solid() const { return texelSolidAngle(i, j, r) / (2 * kPi); }
+    std::array<HemicubeCell, 4> children() const {
+        return {HemicubeCell{frame, face, 2 * i, 2 * j, 2 * r},
+                HemicubeCell{frame, face, 2 * i + 1, 2 * j, 2 * r},
+                HemicubeCell{frame, face, 2 * i, 2 * j + 1, 2 * r},
+                HemicubeCell{frame, face, 2 * i + 1, 2 * j + 1, 2 * r}};
+    }
+};
+
+// A cell [theta0, theta1] x [phi0, phi1] of the hemisphere about the frame's z, with its weights
+// in closed form: cosine (sin^2 theta1 - sin^2 theta0) / 2 * dphi / pi, solid angle
+// (cos theta0 - cos theta1) * dphi / (2 pi). Independent of the hemicube's geometry.
+struct SphericalCell {
+    const HemicubeFrame* frame;
+    double t0, t1, p0, p1;
+    Vec3 probe(double u, double v) const {
+        const double t = t0 + u * (t1 - t0), p = p0 + v * (p1 - p0);
+        return frame->toWorld({std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)});
+    }
+    double cosine() const {
+        return (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0)) / 2 * (p1 - p0) / kPi;
+    }
+    double solid() const { return (std::cos(t0) - std::cos(t1)) * (p1 - p0) / (2 * kPi); }
+    std::array<SphericalCell, 4> children() const {
+        const double tm = (t0 + t1) / 2, pm = (p0 + p1) / 2;
+        return {SphericalCell{frame, t0, tm, p0, pm}, SphericalCell{frame, tm, t1, p0, pm},
+                SphericalCell{frame, t0, tm, pm, p1}, SphericalCell{frame, tm, t1, pm, p1}};
+    }
+};
+
+constexpr int kBracketDepth = 10;
+
+Bracket hemicubeBracket(const Occluded& blocked, const HemicubeFrame& frame) {
+    Bracket b;
+    const int r = 16;
+    for (CubeFace face : kAllCubeFaces) {
+        TexelRange range = localTexelRange(face, r);
+        for (int j = range.j0; j < range.j1; ++j)
+            for (int i = range.i0; i < range.i1; ++i)
+                refine(HemicubeCell{&frame, face, i, j, r}, blocked, kBracketDepth, &b);
+    }
+    return b;
 }
 
-constexpr int kReferenceResolution = 256;
-constexpr int kSphericalSteps = 600;
-constexpr double kHemicubeTolerance = 3e-3;   // measured at most 1.7e-3 (V-groove, b = pi/6)
-constexpr double kSphericalTolerance = 1e-3;  // measured at most 7.5e-4 (sphere, r/d = 0.95)
+Bracket sphericalBracket(const Occluded& blocked, const HemicubeFrame& frame) {
+    Bracket b;
+    const int thetaSteps = 16, phiSteps = 64;
+    for (int a = 0; a < thetaSteps; ++a)
+        for (int c = 0; c < phiSteps; ++c)
+            refine(
+                SphericalCell{&frame, (kPi / 2) * a / thetaSteps, (kPi / 2) * (a + 1) / thetaSteps,
+                              2 * kPi * c / phiSteps, 2 * kPi * (c + 1) / phiSteps},
+                blocked, kBracketDepth, &b);
+    return b;
+}
+
+// The bracket holds the closed form (up to the rounding of the sums) and is narrow, so that a
+// closed form wrong by more than 2e-4 fails (the midpoint rule at R = 256 this replaces allowed
+// 3e-3, a margin fitted to its own output).
+constexpr double kSumRounding = 1e-12;
+constexpr double kMaxBracketWidth = 2e-4;  // widest: about 1.4e-4 (the 30-degree groove)
+
+void expectInside(const Bracket& b, const reference::UnoccludedFraction& want,
+                  const std::string& what) {
+    EXPECT_GE(want.cosineWeighted, b.cosineLow() - kSumRounding) << what << " (cosine-weighted)";
+    EXPECT_LE(want.cosineWeighted, b.cosineHigh() + kSumRounding) << what << " (cosine-weighted)";
+    EXPECT_GE(want.unweighted, b.solidLow() - kSumRounding) << what << " (unweighted)";
+    EXPECT_LE(want.unweighted, b.solidHigh() + kSumRounding) << what << " (unweighted)";
+    EXPECT_LT(b.cosineHigh() - b.cosineLow(), kMaxBracketWidth) << what;
+    EXPECT_LT(b.solidHigh() - b.solidLow(), kMaxBracketWidth) << what;
+}
 
 void checkReference(const Occluded& blocked, const reference::UnoccludedFraction& want,
                     const std::string& what, const HemicubeFrame& frame = HemicubeFrame{}) {
-    expectFractions(hemicubeFractions(blocked, kReferenceResolution, frame), want,
-                    kHemicubeTolerance, what + " via hemicube");
-    expectFractions(sphericalFractions(blocked, kSphericalSteps, frame), want, kSphericalTolerance,
-                    what + " via spherical quadrature");
+    expectInside(hemicubeBracket(blocked, frame), want, what + " via hemicube cells");
+    expectInside(sphericalBracket(blocked, frame), want, what + " via spherical cells");
 }
 
 TEST(HemicubeReferences, CoaxialDisk) {

@@ -198,10 +198,11 @@ inline Evaluation evaluate(const Vismap& map, const HemicubeFrame& frame, const 
 constexpr double kBoundSlack = 1e-9;
 
 // The assertions of a closed-form case: both fractions within the boundary-texel bound; every
-// decided texel right (ray tracing), or at most 1% of them wrong (rasterization: see
-// vismap_references_test.cpp on clipping at the eye plane).
+// decided texel right, ray traced or rasterized. The one exception, by name: Embree without its
+// robust mode is not watertight and lets rays through the edges two triangles share
+// (docs/accuracy.md), so it may get up to 1% of the decided texels wrong.
 inline void expectWithinBound(const std::string& backend, const Evaluation& e) {
-    if (backend == "gl") {
+    if (backend == "embree-fast") {
         EXPECT_LE(e.wrong, e.decided / 100) << e.firstWrong;
     } else {
         EXPECT_EQ(e.wrong, 0) << e.firstWrong;

@@ -1673,13 +1673,6 @@ std::string lookAt(const Vec3& eye, const Vec3& view) {
 
 class HardCaseOnSurface : public HardCase {
   protected:
-    // What expectWithinBound and decisionMargin call the rasterizer.
-    // Embree without robust mode leaks rays through shared edges (docs/accuracy.md), as the
-    // rasterizer misses texels along silhouettes: both get the rasterizer's 1% of decided texels.
-    std::string boundBackend() const {
-        return backend().rfind("gl", 0) == 0 || backend() == "embree-fast" ? std::string("gl")
-                                                                           : backend();
-    }
     // Texels that may be wrong out of `computed`: none, but 1% for the leaking back ends.
     int64_t allowedWrong(int64_t computed) const {
         return backend() == "embree-fast" ? computed / 100 : 0;
@@ -1766,7 +1759,7 @@ TEST_P(HardCaseOnSurface, CreaseAndCornerPlacedByHand) {
             Evaluation e = evaluate(maps[0], occluder, c.expected);
             report(backend(),
                    e.line(c.name + (still ? " LookAt" : " positions") + " R=" + std::to_string(R)));
-            expectWithinBound(boundBackend(), e);
+            expectWithinBound(backend(), e);
             if (backend() == "exact") {
                 // The exact method's only error is the eye's offset (2^-8 against walls of 4096).
                 const VisibleFractions exact = recordedOrSummedFractions(maps[0]);

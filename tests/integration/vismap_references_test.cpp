@@ -31,6 +31,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -284,11 +285,7 @@ void checkReference(const std::string& accelerator, const std::string& name,
                   frame.local ? VismapFrameType::Local : VismapFrameType::Global);
         Evaluation e = evaluate(map, frame, occluder, expected);
         report(accelerator, name, R, e);
-        // Ray tracing decides every texel off the boundary exactly; rasterization misplaces a
-        // handful next to the horizon where the V-groove's 4096-unit walls have corners on the
-        // +-X faces' eye plane (w = 0, degenerate clipping): 18 of about 11,000 at R = 64. GL
-        // is held to the boundary-texel bound and at most 1% of decided texels
-        // (expectWithinBound; docs/hardware.md).
+        // Ray tracing and rasterization alike decide every texel off the boundary exactly.
         expectWithinBound(accelerator, e);
         if (previousCosine > 0) {
             EXPECT_LT(e.cosineBound, 0.75 * previousCosine);
@@ -1026,9 +1023,42 @@ std::vector<std::string> integratorFiles(const std::string& dir) {
     return files;
 }
 
+// How far the cosine-weighted fraction summed from a local map's coverage texels (each the
+// covered fraction of its texel's solid angle, times the texel's cosine weight) can be from the
+// true one. A texel with coverage 0 or 1 is exact. For a partly covered texel of solid angle W
+// with covered solid angle s, both its term and the true cosine integral over the covered part
+// lie between s cmin / pi and s cmax / pi (the least and greatest cosine over the texel), so
+// they differ by at most W (cmax - cmin) / pi; the cosine is 1-Lipschitz in the angle, and the
+// texel's angular diameter is the largest angle between two of its corners (a convex spherical
+// quadrilateral), which bounds cmax - cmin. Plus the float rounding of every coverage (2^-24 of
+// each term).
+double cosineFromCoverageBound(const Vismap& map) {
+    const int R = static_cast<int>(map.header.width);
+    double bound = 0;
+    for (int f = 0; f < kLocalFaceCount; ++f) {
+        const CubeFace face = *cubeFaceFromIndex(f);
+        const TexelRange range = localTexelRange(face, R);
+        for (int j = range.j0; j < range.j1; ++j)
+            for (int i = range.i0; i < range.i1; ++i) {
+                const double c = map.coverage[f][static_cast<size_t>(j) * R + i];
+                bound += 0x1p-24 * texelCosineWeight(face, i, j, R);
+                if (c == 0 || c == 1) continue;
+                const std::array<Vec3, 4> corners =
+                    testing::texelCorners(HemicubeFrame{}, face, i, j, R);
+                double diameter = 0;
+                for (int a = 0; a < 4; ++a)
+                    for (int b = a + 1; b < 4; ++b)
+                        diameter = std::max(diameter, angleBetween(corners[a], corners[b]));
+                bound += texelSolidAngle(i, j, R) * diameter / kPi;
+            }
+    }
+    return bound;
+}
+
 // The closed forms, from the files: the exact fractions in the header to 1e-12 (quadrics, whose
-// outline is a 4096-gon of the true solid angle or area) or 1e-9 (the 2^16-unit low wall), and
-// the solid-angle fraction of the float coverage texels (vismap_stats) to 1e-6.
+// outline is a 4096-gon of the true solid angle or area) or 1e-9 (the 2^16-unit low wall); the
+// solid-angle fraction of the float coverage texels (vismap_stats) to that plus their float
+// rounding (2^-24 of the sum); the cosine-weighted one to cosineFromCoverageBound.
 TEST(VismapExact, ClosedFormsFromTheFiles) {
     struct Case {
         std::string name, world;
@@ -1051,6 +1081,7 @@ TEST(VismapExact, ClosedFormsFromTheFiles) {
         {"low wall",
          quadShape(Vec3(1, -L, -0.75), Vec3(1, L, -0.75), Vec3(1, L, 0.75), Vec3(1, -L, 0.75)),
          reference::lowWall(1, 0.75), 1e-9});
+    std::map<std::string, double> previousBound;
     for (int R : {2, 10, 64}) {
         for (const Case& c : cases) {
             SCOPED_TRACE(c.name + " R " + std::to_string(R));
@@ -1068,13 +1099,22 @@ TEST(VismapExact, ClosedFormsFromTheFiles) {
             EXPECT_NEAR(map.header.exactCosineWeighted, c.want.cosineWeighted, c.tolerance);
             EXPECT_NEAR(map.header.exactVisible, c.want.unweighted, c.tolerance);
             const VisibleFractions fromTexels = visibleFractions(map);
-            EXPECT_NEAR(fromTexels.visible, c.want.unweighted, 1e-6);
+            EXPECT_NEAR(fromTexels.visible, c.want.unweighted, c.tolerance + 0x1p-24 + 1e-15);
             // The texels hold fractions of solid angle: the cosine-weighted fraction summed
             // from them carries the cosine's variation within each texel, and only the
-            // header's is exact (at R = 2 the bound below would say nothing).
-            if (R > 2) {
-                EXPECT_NEAR(fromTexels.cosineWeighted, c.want.cosineWeighted, 4.0 / (R * R));
+            // header's is exact.
+            const double cosineBound = cosineFromCoverageBound(map);
+            EXPECT_NEAR(fromTexels.cosineWeighted, c.want.cosineWeighted,
+                        cosineBound + c.tolerance);
+            // The bound says something: it falls as 1/R^2 (R texels on the outline, each of
+            // solid angle ~1/R^2 and diameter ~1/R), so from R = 10 to 64 by more than 16.
+            if (R == 64) {
+                EXPECT_LT(cosineBound, previousBound[c.name] / 16);
             }
+            previousBound[c.name] = cosineBound;
+            std::printf("[ exact    ] %-10s R=%-3d cosine from texels err %.2e <= %.2e\n",
+                        c.name.c_str(), R,
+                        std::abs(fromTexels.cosineWeighted - c.want.cosineWeighted), cosineBound);
             fs::remove_all(dir);
         }
     }
