@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cmd/cli_numbers.h"
+#include "cmd/cli_usage.h"
 #include "core/image/image_io.h"
 
 namespace {
@@ -149,6 +150,9 @@ int topng(const std::string& in, const std::string& out, double stops) {
 int run(const std::vector<std::string>& args) {
     using Usage = pbrt::CliUsageError;
     if (args.empty()) throw Usage("no command given");
+    if (pbrt::printedCommandHelp(kUsage, "pbrt-image", args[0],
+                                 std::vector<std::string>(args.begin() + 1, args.end())))
+        return 0;
     if (args[0] == "info") {
         if (args.size() != 2) throw Usage("info takes one image");
         return info(args[1]);

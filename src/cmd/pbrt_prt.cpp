@@ -19,6 +19,7 @@
 #include <glm/geometric.hpp>
 
 #include "cmd/cli_numbers.h"
+#include "cmd/cli_usage.h"
 #include "core/hemicube/hemicube.h"
 #include "core/image/image_io.h"
 #include "core/vismap/vismap.h"
@@ -289,6 +290,7 @@ int run(std::vector<std::string> args) {
     if (args.empty()) throw Usage("no command");
     const std::string cmd = args[0];
     args.erase(args.begin());
+    if (pbrt::printedCommandHelp(kUsage, "pbrt-prt", cmd, args)) return 0;
     if (cmd == "-h" || cmd == "--help" || cmd == "help") {
         std::cout << kUsage;
         return 0;

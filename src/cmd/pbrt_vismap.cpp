@@ -38,6 +38,7 @@
 
 #include <map>
 #include "cmd/cli_numbers.h"
+#include "cmd/cli_usage.h"
 #include "core/geometry/vertex_frames.h"
 #include "core/hemicube/hemicube.h"
 #include "core/image/image_io.h"
@@ -1182,6 +1183,7 @@ int run(const std::vector<std::string>& a) {
     if (a.empty()) throw Usage("no command");
     const std::string& cmd = a[0];
     std::vector<std::string> rest(a.begin() + 1, a.end());
+    if (pbrt::printedCommandHelp(kUsage, "pbrt-vismap", cmd, rest)) return 0;
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
         std::cout << kUsage;
         return 0;
