@@ -521,6 +521,18 @@ TEST(BeamTracer, QuadricOutlinesConvergeAsTheFourthPower) {
         previousDisk = diskError;
         previousSphere = sphereError;
     }
+    // The rows of docs/exact.md's table (bench/hard_cases.py reads them), printed and not
+    // asserted: by 4096 sides what is left is rounding.
+    for (int n : {16, 64, 256, 1024, 4096}) {
+        BeamOptions options;
+        options.quadricSegments = n;
+        const ExactHemicube a = BeamTracer(disk, options).trace(frame, 16, Vec3(0, 0, 1));
+        const ExactHemicube b = BeamTracer(sphere, options).trace(frame, 16, Vec3(0, 0, 1));
+        std::printf("[ exact    ] quadric outline table n = %d: disk cosine error %.3g, tilted "
+                    "sphere %.3g\n",
+                    n, std::abs(a.cosineWeightedVisible - diskWant.cosineWeighted),
+                    std::abs(b.cosineWeightedVisible - (1 - q * q * std::cos(tilt))));
+    }
 }
 
 TEST(BeamTracer, SphereOutlineKeepsTheSolidAngle) {
