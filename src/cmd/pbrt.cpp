@@ -63,7 +63,8 @@ options:
   --seed N            the sampler's seed (low-discrepancy samplers): another set of samples
 
 Ctrl-C (SIGINT) or SIGTERM stops a sequence after the frames in flight (exit status 130);
-rerun with --resume to render the rest. A second Ctrl-C stops at once.
+rerun with --resume to render the rest. A still image, or a scene still loading, stops at
+once (also 130). A second Ctrl-C stops at once.
 
 plugins are found in the core's plugin directory and in PBRT_PLUGIN_PATH (colon-separated).
 exit status: 0 success, 1 scene error, 2 usage error, 130 stopped by a signal.

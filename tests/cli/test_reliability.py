@@ -122,7 +122,7 @@ class Reliability(unittest.TestCase):
         self.assertIn("resumed: %d frame(s) were already complete" % len(done), r.stdout)
         self.assertSameAsReference(d)
 
-    def test_sigterm_while_loading_ends_the_process_at_once(self):
+    def test_sigterm_while_loading_ends_the_process_at_once_with_130(self):
         # Signals are deferred only while frames render: a scene that never finishes loading
         # (here a FIFO nobody writes to) must not make SIGTERM (timeout(1), a scheduler) or
         # Ctrl-C ineffective.
@@ -135,8 +135,10 @@ class Reliability(unittest.TestCase):
             time.sleep(0.3)
             self.assertIsNone(p.poll())
             p.send_signal(sig)
-            p.communicate(timeout=10)
-            self.assertEqual(p.returncode, -sig)
+            _, err = p.communicate(timeout=10)
+            # At once, with the status a stopped run has, saying so.
+            self.assertEqual(p.returncode, 130)
+            self.assertIn("pbrt: stopped by %s" % signal.Signals(sig).name, err.decode())
 
     def test_resume_rerenders_corrupt_truncated_and_foreign_files(self):
         d = self.fresh("damaged")

@@ -2,11 +2,17 @@
 """The command line as a user meets it: each subcommand's --help, the progress bar, --describe
 and --list-plugins, the wording of messages, SIGTERM, and pbrt-vismap render's framing
 (through the real executables)."""
+import fcntl
 import os
+import pty
 import re
+import signal
+import struct
 import subprocess
 import sys
 import tempfile
+import termios
+import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -56,6 +62,137 @@ class SubcommandHelp(unittest.TestCase):
             r = run([os.path.join(BIN, tool), "bogus", "--help"])
             self.assertEqual(r.returncode, 2, tool)
             self.assertIn("unknown command 'bogus'", r.stderr)
+
+
+def on_terminal(args, cwd, columns=80, stop_after=None, sig=signal.SIGINT):
+    """Runs args with stderr on a pseudo-terminal `columns` wide; sends `sig` once `stop_after`
+    seconds have passed (None: never). Returns (returncode, what the terminal received)."""
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, columns, 0, 0))
+    p = subprocess.Popen(args, cwd=cwd, stdout=subprocess.DEVNULL, stderr=slave)
+    os.close(slave)
+    out, start, sent = b"", time.time(), False
+    os.set_blocking(master, False)
+    while True:
+        if stop_after is not None and not sent and time.time() - start > stop_after:
+            p.send_signal(sig)
+            sent = True
+        try:
+            chunk = os.read(master, 65536)
+            if not chunk:
+                break
+            out += chunk
+        except BlockingIOError:
+            if p.poll() is not None:
+                time.sleep(0.1)
+                try:
+                    out += os.read(master, 65536)
+                except OSError:
+                    pass
+                break
+            time.sleep(0.02)
+        except OSError:
+            break
+    p.wait(timeout=120)
+    os.close(master)
+    return p.returncode, out.decode()
+
+
+def drawn_lines(text):
+    """The lines as a terminal shows them, each redraw (after a carriage return) separately,
+    with the clear-to-end-of-line sequence removed."""
+    return [part.replace("\x1b[K", "") for line in text.split("\n") for part in line.split("\r")
+            if part.replace("\x1b[K", "")]
+
+
+# The bundled terrain's 2304 frames at 128x128 on one thread: several seconds, long enough to
+# stop part way.
+SEQUENCE = """Film "hemicube_vismap" "string filename" "t.vismap"
+    "integer xresolution" 128 "integer yresolution" 128
+Sampler "hemicube_sampler"
+Camera "hemicube_camera"
+SurfaceIntegrator "visibility"
+Renderer "sequence_renderer" "integer meshshape" 0 "string orientation" "file"
+WorldBegin
+Include "%s"
+WorldEnd
+""" % os.path.join(SOURCE, "scenes", "geometry", "terrain.pbrt")
+
+
+def sequence_in(d):
+    path = os.path.join(d, "sequence.pbrt")
+    with open(path, "w") as f:
+        f.write(SEQUENCE)
+    return path
+
+
+class ProgressBar(unittest.TestCase):
+    def test_a_stopped_sequence_shows_where_it_stopped_not_100_percent(self):
+        with tempfile.TemporaryDirectory() as d:
+            rc, text = on_terminal([PBRT, "--threads", "1", sequence_in(d)], d, stop_after=1.5)
+            self.assertEqual(rc, 130, text)
+            lines = drawn_lines(text)
+            last = [l for l in lines if l.startswith("Frames")][-1]
+            self.assertIn("stopped after", last)
+            self.assertNotIn("100%", last)
+            done, total = map(int, re.search(r"(\d+)/(\d+)", last).groups())
+            self.assertEqual(total, 2304)
+            self.assertGreater(done, 0)
+            self.assertLess(done, total)
+            # The count shown is the frames whose maps were written.
+            self.assertEqual(done, len([f for f in os.listdir(d) if f.endswith(".vismap")]))
+            # Every redraw clears the rest of the line: no stale characters.
+            draws = re.findall(r"\rFrames[^\r\n]*", text)
+            self.assertGreater(len(draws), 1)
+            for draw in draws:
+                self.assertTrue(draw.endswith("\x1b[K"), repr(draw))
+
+    def test_the_line_fits_narrow_and_wide_terminals(self):
+        for columns in (30, 50, 80, 200):
+            with tempfile.TemporaryDirectory() as d:
+                rc, text = on_terminal(
+                    [PBRT, "--threads", "1", "--frames", "0:300", sequence_in(d)], d,
+                    columns=columns)
+                self.assertEqual(rc, 0, text)
+                lines = [l for l in drawn_lines(text) if re.search(r"\d+/\d+", l)]
+                self.assertTrue(lines, text)
+                for l in lines:
+                    self.assertLess(len(l), columns, repr(l))
+                final = lines[-1]
+                self.assertIn("300/300", final)
+                self.assertIn("took", final)
+                if columns >= 80:
+                    self.assertIn("[", final)
+                    self.assertRegex(final, r"\d+(\.\d+)?/s ")
+
+
+STILL = """LookAt 0 0 0  0 0 1  0 1 0
+Camera "perspective" "float fov" 90
+Film "image" "integer xresolution" 1024 "integer yresolution" 1024 "string filename" "still.exr"
+Sampler "stratified" "integer xsamples" 8 "integer ysamples" 8
+SurfaceIntegrator "ambientocclusion" "integer nsamples" 64
+WorldBegin
+Shape "sphere" "float radius" 1
+Shape "trianglemesh" "integer indices" [0 1 2] "point P" [-9 -9 3  9 -9 3  0 9 3]
+WorldEnd
+"""
+
+
+class Signals(unittest.TestCase):
+    def test_sigterm_during_a_still_render_exits_130_with_a_message(self):
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "still.pbrt"), "w") as f:
+                f.write(STILL)
+            for sig in (signal.SIGTERM, signal.SIGINT):
+                p = subprocess.Popen([PBRT, "still.pbrt"], cwd=d, stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE, text=True)
+                time.sleep(1.5)
+                self.assertIsNone(p.poll(), "the still render ended before the signal")
+                p.send_signal(sig)
+                _, err = p.communicate(timeout=30)
+                self.assertEqual(p.returncode, 130, err)
+                self.assertIn("pbrt: stopped by %s" % signal.Signals(sig).name, err)
+                self.assertFalse(os.path.exists(os.path.join(d, "still.exr")))
 
 
 if __name__ == "__main__":

@@ -1,9 +1,9 @@
 // Stopping a long run cleanly. While a sequence renders its frames (an InterruptibleSection),
 // the first SIGINT (Ctrl-C) or SIGTERM asks the run to stop: no new frame starts, the frames in
 // flight finish and are written, and pbrt exits with status 130 saying how to resume
-// (--resume). A second signal, or any signal outside such a section (parsing, loading, a
-// still image), takes the signal's default action at once; files are written atomically, so
-// none is left partial either way.
+// (--resume). Outside such a section (parsing, loading, a still image) the first signal stops
+// the process at once, also with status 130 and a message; a second signal takes the signal's
+// default action. Files are written atomically, so none is left partial either way.
 #pragma once
 
 namespace pbrt {

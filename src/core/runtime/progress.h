@@ -1,8 +1,12 @@
-// A progress bar with rate and ETA on stderr, shown only when stderr is a terminal (and not
-// --quiet). Updates are atomic increments; a background thread redraws a few times a second.
+// A progress line on stderr, shown only when stderr is a terminal (and not --quiet): a bar,
+// the percentage, done/total, the rate, the time elapsed and the ETA, fitted to the terminal's
+// width (narrow terminals lose the bar first), redrawn in place a few times a second by a
+// background thread; updates are atomic increments. The last line says how long the whole
+// took, or, where the work stopped short of the total (Ctrl-C), where it stopped.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -10,6 +14,19 @@
 #include <thread>
 
 namespace pbrt {
+
+enum class ProgressState { Running, Finished, Stopped };
+
+// One progress line, at most columns - 1 characters (the last column wraps on some terminals):
+//   Frames [=========>          ]  45% 1040/2304 520/s 2.0s ETA 2.4s
+//   Frames [====================] 100% 2304/2304 512/s took 4.5s
+//   Frames [=========>          ]  45% 1040/2304 520/s stopped after 2.0s
+std::string formatProgressLine(const std::string& title, int64_t done, int64_t total,
+                               double elapsed, ProgressState state, int columns);
+// 12.3s under a minute, else m:ss or h:mm:ss.
+std::string formatProgressDuration(double seconds);
+// The width of the terminal on stderr, else $COLUMNS, else 80.
+int progressTerminalColumns();
 
 class ProgressReporter {
   public:
