@@ -325,18 +325,14 @@ Options parseArguments(int argc, char** argv) {
 int describe(pbrt::PluginRegistry& registry, const std::string& name) {
     std::vector<std::string> problems;
     std::vector<const pbrt::PluginInfo*> all = pbrt::loadAllPlugins(registry, &problems);
-    bool found = false;
-    for (const pbrt::PluginInfo* info : all)
-        if (info->name == name) {
-            std::cout << (found ? "\n" : "") << pbrt::describePlugin(*info);
-            found = true;
-        }
-    if (found) return 0;
-    std::vector<std::string> names;
-    names.reserve(all.size());
-    for (const pbrt::PluginInfo* info : all) names.push_back(info->name);
-    std::vector<std::string> close = pbrt::closestNames(name, names);
-    std::cerr << "pbrt: error: no plugin named '" << name << "'";
+    const std::string text = pbrt::describeAnything(all, name);
+    if (!text.empty()) {
+        std::cout << text;
+        return 0;
+    }
+    std::vector<std::string> close = pbrt::closestNames(name, pbrt::describableNames(all));
+    std::cerr << "pbrt: error: no plugin, filter, light, material, texture or shape named '" << name
+              << "'";
     if (!close.empty()) std::cerr << "; did you mean " << pbrt::quotedList(close) << "?";
     std::cerr << " (pbrt --list-plugins lists them)\n";
     return 2;

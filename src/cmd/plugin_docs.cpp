@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/plugin/filter.h"
+#include "core/scene/shapes.h"
 #include "shading/light.h"
 #include "shading/material.h"
 #include "shading/texture.h"
@@ -17,11 +18,32 @@ std::string joined(const std::vector<Capability>& items) {
     return out;
 }
 
-// The directive that names it: the pixel filter tables are film-category tables named by
-// PixelFilter.
+// The directive that names it: the core's and the shading library's tables (pixel filters,
+// lights, materials, textures) carry a noun instead of a plugin category of their own.
 std::string directiveOf(const PluginInfo& info) {
-    return info.noun == "pixel filter" ? "PixelFilter" : categoryDirective(info.category);
+    if (info.noun == "pixel filter") return "PixelFilter";
+    if (info.noun == "light") return info.name == "area" ? "AreaLightSource" : "LightSource";
+    if (info.noun == "material") return "Material";
+    if (info.noun == "texture") return "Texture \"NAME\" \"float|spectrum\"";
+    return categoryDirective(info.category);
 }
+
+// The tables that are not modules, in the order docs/plugins.md lists them.
+struct BuiltinTables {
+    const char* heading;
+    const std::vector<const PluginInfo*>& tables;
+};
+std::vector<BuiltinTables> builtinTables() {
+    return {{"PixelFilter", pixelFilterTables()},
+            {"LightSource", lightTables()},
+            {"Material", materialTables()},
+            {"Texture", textureTables()}};
+}
+
+constexpr const char* kShapeSummary =
+    "A shape built into the core; its parameters are listed in docs/scene-format.md (Shapes).";
+constexpr const char* kUnrenderedShapeSummary =
+    "A pbrt shape this build does not render: kept as a description, with one warning.";
 
 void parameterTable(std::ostringstream& out, const PluginInfo& p) {
     if (p.params.empty()) return;
@@ -59,17 +81,67 @@ std::string describePlugin(const PluginInfo& info) {
     return out.str();
 }
 
+std::string describeAnything(const std::vector<const PluginInfo*>& plugins,
+                             const std::string& name) {
+    std::vector<const PluginInfo*> matches;
+    for (const PluginInfo* p : plugins)
+        if (p->name == name) matches.push_back(p);
+    for (const BuiltinTables& b : builtinTables())
+        for (const PluginInfo* p : b.tables)
+            if (p->name == name) matches.push_back(p);
+    std::string out;
+    auto add = [&out](const std::string& text) { out += (out.empty() ? "" : "\n") + text; };
+    for (const PluginInfo* p : matches) add(describePlugin(*p));
+    for (const std::string& type : renderedShapeTypes())
+        if (type == name) add("Shape \"" + name + "\"\n  " + kShapeSummary + "\n");
+    for (const std::string& type : unrenderedShapeTypes())
+        if (type == name) add("Shape \"" + name + "\"\n  " + kUnrenderedShapeSummary + "\n");
+    return out;
+}
+
+std::vector<std::string> describableNames(const std::vector<const PluginInfo*>& plugins) {
+    std::vector<std::string> names;
+    for (const PluginInfo* p : plugins) names.push_back(p->name);
+    for (const BuiltinTables& b : builtinTables())
+        for (const PluginInfo* p : b.tables) names.push_back(p->name);
+    for (const std::string& type : renderedShapeTypes()) names.push_back(type);
+    for (const std::string& type : unrenderedShapeTypes()) names.push_back(type);
+    return names;
+}
+
 std::string listPlugins(const std::vector<const PluginInfo*>& plugins) {
-    std::ostringstream out;
+    struct Row {
+        std::string name, summary;
+    };
+    std::vector<std::pair<std::string, std::vector<Row>>> sections;
     for (PluginCategory c : kAllCategories) {
-        out << categoryDirective(c) << ":\n";
+        sections.push_back({categoryDirective(c), {}});
         for (const PluginInfo* p : plugins)
-            if (p->category == c) {
-                out << "  " << p->name;
-                for (size_t i = p->name.size(); i < 34; ++i) out << ' ';
-                out << p->summary << "\n";
-            }
+            if (p->category == c) sections.back().second.push_back({p->name, p->summary});
     }
+    for (const BuiltinTables& b : builtinTables()) {
+        sections.push_back({std::string(b.heading) + " (built in)", {}});
+        for (const PluginInfo* p : b.tables)
+            sections.back().second.push_back({p->name, p->summary});
+    }
+    sections.push_back({"Shape (built in)", {}});
+    for (const std::string& type : renderedShapeTypes())
+        sections.back().second.push_back({type, kShapeSummary});
+    for (const std::string& type : unrenderedShapeTypes())
+        sections.back().second.push_back({type, kUnrenderedShapeSummary});
+    // One column for the names, two spaces wider than the longest, so none runs into its
+    // summary.
+    size_t width = 0;
+    for (const auto& section : sections)
+        for (const Row& r : section.second) width = std::max(width, r.name.size());
+    std::ostringstream out;
+    for (const auto& section : sections) {
+        out << section.first << ":\n";
+        for (const Row& r : section.second)
+            out << "  " << r.name << std::string(width + 2 - r.name.size(), ' ') << r.summary
+                << "\n";
+    }
+    out << "\npbrt --describe NAME prints a plugin's parameters (docs/plugins.md has them all).\n";
     return out.str();
 }
 
@@ -142,7 +214,7 @@ std::string pluginReferenceMarkdown(const std::vector<const PluginInfo*>& plugin
         for (const PluginInfo* p : section.tables) {
             out << "\n### `" << p->name << "`\n\n" << p->summary << "\n";
             if (!p->details.empty()) out << "\n" << p->details << "\n";
-            out << "\n```\n" << section.directive << " \"" << p->name << "\"\n```\n";
+            out << "\n```\n" << directiveOf(*p) << " \"" << p->name << "\"\n```\n";
             parameterTable(out, *p);
         }
     }

@@ -64,6 +64,64 @@ class SubcommandHelp(unittest.TestCase):
             self.assertIn("unknown command 'bogus'", r.stderr)
 
 
+class Describe(unittest.TestCase):
+    def documented_names(self):
+        """(directive section, name) for every ### entry of docs/plugins.md."""
+        names, section = [], None
+        with open(os.path.join(SOURCE, "docs", "plugins.md")) as f:
+            for line in f:
+                if line.startswith("## "):
+                    section = line[3:].strip()
+                m = re.match(r"### `([^`]+)`", line)
+                if m:
+                    names.append((section, m.group(1)))
+        return names
+
+    def test_every_name_docs_plugins_md_documents_can_be_described(self):
+        names = self.documented_names()
+        sections = {s for s, _ in names}
+        for wanted in ("Pixel filters", "Lights", "Materials", "Textures", "Camera"):
+            self.assertIn(wanted, sections)
+        for section, name in names:
+            r = run([PBRT, "--describe", name])
+            self.assertEqual(r.returncode, 0, "%s %s: %s" % (section, name, r.stderr))
+            self.assertRegex(r.stdout, r'"%s"\n' % re.escape(name), section)
+
+    def test_shapes_and_the_area_light_are_named_by_their_directives(self):
+        r = run([PBRT, "--describe", "trianglemesh"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(r.stdout.startswith('Shape "trianglemesh"'), r.stdout)
+        r = run([PBRT, "--describe", "cylinder"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("does not render", r.stdout)
+        r = run([PBRT, "--describe", "area"])
+        self.assertTrue(r.stdout.startswith('AreaLightSource "area"'), r.stdout)
+        r = run([PBRT, "--describe", "box"])
+        self.assertTrue(r.stdout.startswith('PixelFilter "box"'), r.stdout)
+
+    def test_an_unknown_name_suggests_a_close_one_of_any_kind(self):
+        r = run([PBRT, "--describe", "mate"])
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("did you mean 'matte'", r.stderr)
+        r = run([PBRT, "--describe", "trianglemsh"])
+        self.assertIn("did you mean 'trianglemesh'", r.stderr)
+
+    def test_list_plugins_columns_never_run_together(self):
+        r = run([PBRT, "--list-plugins"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = [l for l in r.stdout.splitlines() if l.startswith("  ")]
+        self.assertGreater(len(rows), 40)
+        starts = set()
+        for row in rows:
+            m = re.match(r"  (\S+)( {2,})\S", row)
+            self.assertIsNotNone(m, repr(row))  # a name, at least two spaces, the summary
+            starts.add(len(m.group(1)) + len(m.group(2)))
+        self.assertEqual(len(starts), 1, "the summaries start in one column")
+        for section in ("PixelFilter", "LightSource", "Material", "Texture", "Shape"):
+            self.assertRegex(r.stdout, r"(?m)^%s\b.*:$" % section)
+        self.assertIn("  opengl_hemicube_visibility_fast_global  ", r.stdout)
+
+
 def on_terminal(args, cwd, columns=80, stop_after=None, sig=signal.SIGINT):
     """Runs args with stderr on a pseudo-terminal `columns` wide; sends `sig` once `stop_after`
     seconds have passed (None: never). Returns (returncode, what the terminal received)."""

@@ -268,7 +268,8 @@ std::string vismapExtensionProblem(const std::string& path) {
         if (ext == image)
             return "it ends in '." + ext +
                    "', an image format, but this plugin writes vismaps (docs/formats.md); name "
-                   "the file .vismap (or the seed's .dat), or use Film \"image\" for a picture";
+                   "the file .vismap (or .dat, the pbrt extensions' name), or use Film \"image\" "
+                   "for a picture";
     return "";
 }
 

@@ -57,4 +57,9 @@ void appendShape(const ShapeDesc& shape, const Mat4& toWorld, const ShapeOrigin&
                  Geometry& out, Diagnostics& diag, std::vector<std::string>* filesRead,
                  const GeometryBuildOptions& options = {});
 
+// The shape types this build renders, and pbrt's shape types it knows but does not render
+// (kept as descriptions with a warning); any other type is an error.
+std::vector<std::string> renderedShapeTypes();
+std::vector<std::string> unrenderedShapeTypes();
+
 }  // namespace pbrt

@@ -19,8 +19,8 @@ class HemisphereCamera final : public Camera {
         static const PluginInfo kInfo{
             PluginCategory::Camera,
             "hemisphere_camera",
-            "The hemisphere about the camera's up (+y) axis in latitude-longitude layout (seed "
-            "B.2).",
+            "The hemisphere about the camera's up (+y) axis in latitude-longitude layout: theta "
+            "from the pole down the rows, phi around the columns.",
             {},
             {Capability::ImageRays, Capability::Hemisphere, Capability::AxisUp},
             {}};

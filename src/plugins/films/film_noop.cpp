@@ -15,8 +15,8 @@ class NoopFilm final : public Film {
         static const PluginInfo kInfo{
             PluginCategory::Film,
             "film_noop",
-            "Writes nothing of its own: the seed's fast integrators' filename and resolution "
-            "name the vismaps.",
+            "Writes nothing of its own: with the fast OpenGL and exact integrators, their own "
+            "filename and resolution name the vismaps.",
             // Every row is refused (create): they are listed so that the error can say where
             // each belongs.
             {{"string", "filename", "",
@@ -28,7 +28,7 @@ class NoopFilm final : public Film {
              {"integer", "yresolution", "", "refused, like filename"}},
             {Capability::NoOutput, Capability::CubeFaces},
             {},
-            "With the integrators that carry the seed's output settings "
+            "With the integrators that carry their own output settings "
             "(opengl_hemicube_visibility_fast, opengl_hemicube_visibility_fast_global, "
             "exact_visibility), each frame's vismap is written by a hemicube_vismap film made "
             "from the integrator's \"string filename\", \"integer xresolution\" and "

@@ -63,7 +63,8 @@ PluginInfo GlHemicubeIntegrator::pluginInfo(const char* name, bool fast, bool na
                : "use Film \"hemicube_vismap\" (or opengl_hemicube_visibility_fast with "
                  "\"film_noop\", whose own filename and resolution then name the vismaps)"}},
         "Each face is rendered whole and handed to the film as one beam sample: the sampler is "
-        "not used (the seed's 1x1 hemicube_sampler is accepted as written)."};
+        "not used (the 1x1 hemicube_sampler of the pbrt extensions' example scenes is accepted "
+        "as written)."};
 }
 
 GlHemicubeIntegrator::Settings GlHemicubeIntegrator::readSettings(const PluginParams& params,

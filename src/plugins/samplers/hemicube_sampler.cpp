@@ -27,7 +27,8 @@ class HemicubeSampler final : public Sampler {
               "use Camera \"hemicube_camera\" or \"hemicube_camera_global\""},
              {PluginCategory::Film, Capability::CubeFaces, "use Film \"hemicube_vismap\""}},
             "A whole-face integrator (the OpenGL and exact ones) asks it for no block: it is "
-            "then accepted with any settings and unused (the seed's 1x1 sampler)."};
+            "then accepted with any settings and unused (as the 1x1 hemicube_sampler of the "
+            "pbrt extensions' example scenes)."};
         return kInfo;
     }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 
 #include <glm/geometric.hpp>
@@ -37,12 +38,25 @@ constexpr BuilderEntry kBuilders[] = {
 constexpr const char* kUnsupported[] = {"cylinder", "cone",  "paraboloid", "hyperboloid",
                                         "curve",    "nurbs", "heightfield"};
 
+}  // namespace
+
+std::vector<std::string> renderedShapeTypes() {
+    std::vector<std::string> names;
+    for (const BuilderEntry& entry : kBuilders) names.push_back(entry.type);
+    return names;
+}
+
+std::vector<std::string> unrenderedShapeTypes() {
+    return std::vector<std::string>(std::begin(kUnsupported), std::end(kUnsupported));
+}
+
+namespace {
+
 // A type that is neither built nor one of pbrt's is an error: a misspelt occluder must not
 // vanish from a visibility computation.
 void requireKnownShapeType(const ShapeDesc& shape) {
-    std::vector<std::string> names;
-    for (const BuilderEntry& entry : kBuilders) names.push_back(entry.type);
-    for (const char* type : kUnsupported) names.push_back(type);
+    std::vector<std::string> names = renderedShapeTypes();
+    for (const std::string& type : unrenderedShapeTypes()) names.push_back(type);
     if (std::find(names.begin(), names.end(), shape.type) != names.end()) return;
     std::string message = "unknown shape '" + shape.type + "'";
     std::vector<std::string> close = closestNames(shape.type, names);
