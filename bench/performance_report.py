@@ -74,6 +74,12 @@ def software_table(runs):
     return "\n".join(lines)
 
 
+def span(values, scale, fmt):
+    """'a to b' of the values times scale in fmt, or one figure where they print alike."""
+    lo, hi = fmt % (scale * min(values)), fmt % (scale * max(values))
+    return lo if lo == hi else "%s to %s" % (lo, hi)
+
+
 def best_bare_seconds(run):
     return min(run["bare_seconds"], run["bare_incoherent_seconds"], run["packet16_seconds"])
 
@@ -146,6 +152,27 @@ def main():
             100 * shares["ray_generation"], 100 * shares["visibility"], 100 * shares["film"],
             100 * shares["file_io"], 100 * total))
     v["overhead_table"] = "\n".join(rows)
+    # The same stage times in the prose: shares over the two-thread runs, and per frame on one
+    # thread for the local frames.
+    shares = [overhead(t)[0] for t in two]
+    v["stage_visibility_share"] = span([x["visibility"] for x in shares], 100, "%.0f") + "%"
+    v["stage_rays_share"] = span([x["ray_generation"] for x in shares], 100, "%.0f") + "%"
+    v["stage_file_share"] = span([x["file_io"] for x in shares], 100, "%.1f") + "%"
+    v["stage_film_share"] = span([x["film"] for x in shares], 100, "%.1f") + "%"
+    per_file = [t["pipeline_stage_seconds"]["file_io"] / r["frames"] for r, t in zip(sw, two)]
+    v["stage_file_us"] = span(per_file, 1e6, "%.0f")
+    v["stage_file_of_tracing"] = span(
+        [t["pipeline_stage_seconds"]["file_io"] / (t["pipeline_stage_seconds"]["ray_generation"] +
+                                                   t["pipeline_stage_seconds"]["visibility"])
+         for t in two], 100, "%.0f") + "%"
+    local = [(r, o) for r, o in zip(sw, one) if o and r["frame_type"] == "local"]
+    st = [(r["frames"], o["pipeline_stage_seconds"]) for r, o in local]
+    v["stage_local_trace_ms"] = span([(s["ray_generation"] + s["visibility"]) / n
+                                      for n, s in st], 1e3, "%.2f")
+    v["stage_local_file_us"] = span([s["file_io"] / n for n, s in st], 1e6, "%.0f")
+    v["stage_local_film_us"] = span([s["film"] / n for n, s in st], 1e6, "%.0f")
+    v["stage_local_file_film_share"] = span([(s["file_io"] + s["film"]) / sum(s.values())
+                                             for n, s in st], 100, "%.0f") + "%"
     v["overhead_worst"] = "%.1f%%" % (100 * worst)
     v["overhead_cpu_worst"] = "%.1f%%" % (100 * worst_cpu)
     v["overhead_verdict"] = verdict(worst, 0.05, higher=False)
