@@ -19,11 +19,12 @@ scenes that scenes/*-vertices.pbrt include. What it runs:
   (default 3), wall time, `gl_triangles_drawn` per face, and culled against unculled maps byte
   for byte;
 - the fast integrator on the bunny (frames 0-639, local and `_fast_global`, culled and not, and a
-  one-frame run for the start-up), and Embree over every bunny vertex (scenes/bunny-vertices.pbrt).
+  one-frame run for the start-up), and Embree over every vertex of the bunny and the killeroo
+  (scenes/bunny-vertices.pbrt, killeroo-vertices.pbrt; docs/vismaps.md quotes these).
 
 The timings are of this machine as it is (other work on the same cores shows up in them).
-bench/report.py writes docs/hardware.md from the file: after a capture, run
-`/usr/bin/python3 bench/report.py --docs-only` and commit both.
+bench/report.py writes docs/hardware.md (and docs/vismaps.md's timing) from the file: after a
+capture, run `python3 bench/report.py --docs-only` and commit both.
 """
 import argparse
 import filecmp
@@ -295,18 +296,19 @@ def fast_integrator(tools, runs):
     return result
 
 
-def embree_bunny(tools, runs):
-    """scenes/bunny-vertices.pbrt as it is (Embree), every vertex."""
+def embree_vertices(tools, runs, scene):
+    """scenes/<scene> as it is (Embree, every vertex): wall time, frames and rays."""
     times = []
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(runs):
             d = os.path.join(tmp, str(k))
             os.mkdir(d)
-            seconds, stats = tools.render(os.path.join(SCENES, "bunny-vertices.pbrt"), d)
+            seconds, stats = tools.render(os.path.join(SCENES, scene), d)
             times.append(seconds)
             for name in os.listdir(d):
                 os.remove(os.path.join(d, name))
-    return {"frames": stats["frames"], "resolution": 32, "seconds": times}
+    return {"scene": scene, "frames": stats["frames"], "rays": stats["rays_traced"],
+            "resolution": 32, "seconds": times}
 
 
 def dumps(data):
@@ -341,7 +343,8 @@ def main():
         "near_plane": near_plane(tools),
         "speed": speed(tools, args.runs),
         "fast": fast_integrator(tools, args.runs),
-        "embree_bunny": embree_bunny(tools, args.runs),
+        "embree_bunny": embree_vertices(tools, args.runs, "bunny-vertices.pbrt"),
+        "embree_killeroo": embree_vertices(tools, args.runs, "killeroo-vertices.pbrt"),
     }
     os.makedirs(RESULTS, exist_ok=True)
     with open(os.path.join(RESULTS, "hardware.json"), "w") as f:
