@@ -447,6 +447,7 @@ def accuracy_values(curves, slopes, rows, hard, exact_printed, frames, hardware,
     claim(all(p[2] == "0" for p in parsed.values()),
           "'every texel is equal on all six back ends' at the bunny vertices")
     claim(parsed["objectlist"][:2] == parsed["exact"][:2], "object list and exact at one size")
+    v["surface_bunny_differ"] = str(sum(int(p[2]) for p in parsed.values()))
     v["surface_bunny_vertices"] = parsed["embree"][0]
     v["surface_bunny_R"] = parsed["embree"][1]
     v["surface_bunny_few"] = parsed["exact"][0]
