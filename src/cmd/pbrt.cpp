@@ -322,6 +322,24 @@ Options parseArguments(int argc, char** argv) {
     return o;
 }
 
+// "--resolution 7x7: MESSAGE" for a message located at an option of the command line (the
+// option and its value, as typed), unless the message names the option already.
+std::string withCommandLineOption(const std::string& commandLine, const pbrt::SourceLocation& at,
+                                  const std::string& message) {
+    if (at.column < 1 || static_cast<size_t>(at.column) > commandLine.size()) return message;
+    const size_t start = static_cast<size_t>(at.column) - 1;
+    size_t end = commandLine.find(' ', start);
+    const std::string option = commandLine.substr(start, end - start);
+    if (option.rfind("--", 0) != 0 || message.find(option) != std::string::npos) return message;
+    std::string value;
+    if (end != std::string::npos) {
+        const size_t next = commandLine.find(' ', end + 1);
+        value = " " + commandLine.substr(
+                          end + 1, next == std::string::npos ? std::string::npos : next - end - 1);
+    }
+    return option + value + ": " + message;
+}
+
 int describe(pbrt::PluginRegistry& registry, const std::string& name) {
     std::vector<std::string> problems;
     std::vector<const pbrt::PluginInfo*> all = pbrt::loadAllPlugins(registry, &problems);
@@ -390,9 +408,15 @@ int main(int argc, char** argv) {
         if (options.check) {
             if (!options.quiet) {
                 const pbrt::Geometry& g = loaded.scene->geometry();
-                std::cout << "pbrt: " << options.scenes.back() << ": OK (" << g.meshes.size()
-                          << " meshes, " << g.triangleCount() << " triangles, " << g.quadrics.size()
-                          << " exact quadrics, " << diagnostics.warningCount() << " warnings)\n";
+                std::cout
+                    << "pbrt: " << options.scenes.back() << ": OK ("
+                    << pbrt::counted(static_cast<long long>(g.meshes.size()), "mesh", "meshes")
+                    << ", " << pbrt::counted(static_cast<long long>(g.triangleCount()), "triangle")
+                    << ", "
+                    << pbrt::counted(static_cast<long long>(g.quadrics.size()), "exact quadric")
+                    << ", "
+                    << pbrt::counted(static_cast<long long>(diagnostics.warningCount()), "warning")
+                    << ")\n";
             }
         } else {
             pbrt::RenderJob job{*loaded.scene,         *loaded.sampler, *loaded.camera,
@@ -436,25 +460,35 @@ int main(int argc, char** argv) {
                 for (const auto& f : job.failedFrames)
                     list += (list.empty() ? "" : ", ") + std::to_string(f.first);
                 pbrt::Stats::instance().setValue("frames_failed", "[" + list + "]");
-                std::cerr << "pbrt: error: " << job.failedFrames.size()
-                          << " frame(s) could not be rendered: " << list << "\n";
+                std::cerr << "pbrt: error: "
+                          << pbrt::counted(static_cast<long long>(job.failedFrames.size()), "frame")
+                          << " could not be rendered: " << list << "\n";
                 status = 1;
             }
             if (job.framesInterrupted > 0 || pbrt::interruptRequested()) {
                 stats.setValue("frames_interrupted", std::to_string(job.framesInterrupted));
-                std::cerr << "pbrt: stopped: " << job.framesInterrupted
-                          << " frame(s) were not rendered; the files written are complete. "
+                std::cerr << "pbrt: stopped: " << pbrt::countedWas(job.framesInterrupted, "frame")
+                          << " not rendered; the files written are complete. "
                              "Run the same command with --resume to render the rest.\n";
                 status = 130;
             } else if (options.resume && !options.quiet) {
-                std::cout << "pbrt: resumed: " << job.framesResumed
-                          << " frame(s) were already complete\n";
+                std::cout << "pbrt: resumed: " << pbrt::countedWas(job.framesResumed, "frame")
+                          << " already complete\n";
             }
         }
     } catch (const pbrt::SceneError& e) {
-        std::cerr << e.what() << "\n";
-        // A value given on the command line (--outfile k.jpg) is a usage error.
-        status = e.location().file == commandLine ? 2 : 1;
+        // A value given on the command line (--outfile k.jpg) is a usage error, and the
+        // message names the option it came from (the plugin's check knows only its parameter).
+        if (e.location().file == commandLine) {
+            std::cerr << pbrt::formatDiagnostic(
+                             pbrt::Severity::Error, e.location(),
+                             withCommandLineOption(options.commandLine, e.location(), e.message()))
+                      << "\n";
+            status = 2;
+        } else {
+            std::cerr << e.what() << "\n";
+            status = 1;
+        }
     } catch (const pbrt::UsageError& e) {
         std::cerr << "pbrt: error: " << e.what() << "\n";
         status = 2;

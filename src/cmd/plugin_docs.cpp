@@ -76,7 +76,7 @@ std::string describePlugin(const PluginInfo& info) {
     }
     if (!info.provides.empty()) out << "\n  provides: " << joined(info.provides) << "\n";
     for (const Requirement& r : info.requirements)
-        out << "  requires: a " << categoryNoun(r.category) << " providing '"
+        out << "  requires: " << categoryNounWithArticle(r.category) << " providing '"
             << capabilityName(r.capability) << "' (" << r.advice << ")\n";
     return out.str();
 }
@@ -164,7 +164,7 @@ std::string pluginReferenceMarkdown(const std::vector<const PluginInfo*>& plugin
             parameterTable(out, *p);
             if (!p->provides.empty()) out << "\nProvides: " << joined(p->provides) << ".\n";
             for (const Requirement& r : p->requirements)
-                out << "\nRequires a " << categoryNoun(r.category) << " providing `"
+                out << "\nRequires " << categoryNounWithArticle(r.category) << " providing `"
                     << capabilityName(r.capability) << "` (" << r.advice << ").\n";
         }
     }

@@ -21,6 +21,7 @@
 #include "core/plugin/plugin.h"
 #include "core/plugin/scene.h"
 #include "core/runtime/stats.h"
+#include "core/runtime/suggest.h"
 
 namespace pbrt {
 
@@ -90,11 +91,11 @@ class SequenceRenderer final : public Renderer {
                             "give either 'integer meshshape' or "
                             "positions/views/ups, not both");
             if (r->meshShape_ >= static_cast<int>(context.scene.shapes.size()))
-                params.fail("meshshape", "'integer meshshape' is " + std::to_string(r->meshShape_) +
-                                             ", but the scene "
-                                             "has only " +
-                                             std::to_string(context.scene.shapes.size()) +
-                                             " shapes");
+                params.fail(
+                    "meshshape",
+                    "'integer meshshape' is " + std::to_string(r->meshShape_) +
+                        ", but the scene has only " +
+                        counted(static_cast<long long>(context.scene.shapes.size()), "shape"));
         } else if (r->meshShape_ != -1) {
             params.fail("meshshape", "'integer meshshape' must be -1 or a shape index");
         } else {

@@ -11,18 +11,41 @@ Requirement shadingRayQueries() {
             "use Accelerator \"embree\" or \"objectlist\""};
 }
 
+namespace {
+
+// Whether a shape emits (AreaLightSource before it), in the world or in an object.
+bool anyShapeEmits(const SceneDescription& scene) {
+    for (const ShapeDesc& shape : scene.shapes)
+        if (shape.areaLight >= 0) return true;
+    for (const auto& object : scene.objects)
+        for (const ShapeDesc& shape : object.second)
+            if (shape.areaLight >= 0) return true;
+    return false;
+}
+
+constexpr const char* kNoLights = "the scene has no light sources: the image is black";
+
+}  // namespace
+
 ShadingIntegrator::ShadingIntegrator(const CreateContext& context, bool withMaterialsAndLights)
     : shading_(std::make_unique<ShadingScene>(context.scene, context.diagnostics,
                                               withMaterialsAndLights)),
       diagnostics_(context.diagnostics),
-      withMaterialsAndLights_(withMaterialsAndLights) {}
+      integratorLocation_(context.scene.surfaceIntegrator.location.valid()
+                              ? context.scene.surfaceIntegrator.location
+                              : context.scene.worldBegin),
+      withMaterialsAndLights_(withMaterialsAndLights) {
+    // Said while the scene loads, so that pbrt --check counts it; an emitter whose shapes hold
+    // no geometry is only found when the lights are bound (below), with the same warning once.
+    if (withMaterialsAndLights_ && shading_->lights().empty() && !anyShapeEmits(context.scene))
+        diagnostics_.warningOnce("no-lights", integratorLocation_, kNoLights);
+}
 
 void ShadingIntegrator::preprocess(const Scene& scene, const FrameContext&) {
     std::call_once(bound_, [&] {
         shading_->bind(scene.geometry(), diagnostics_);
         if (withMaterialsAndLights_ && shading_->lights().empty())
-            diagnostics_.warningOnce("no-lights", SourceLocation{},
-                                     "the scene has no light sources: the image is black");
+            diagnostics_.warningOnce("no-lights", integratorLocation_, kNoLights);
     });
 }
 

@@ -31,6 +31,7 @@ class ShadingIntegrator : public BlockIntegrator {
   private:
     std::unique_ptr<ShadingScene> shading_;
     Diagnostics& diagnostics_;
+    SourceLocation integratorLocation_;  // where the scene-wide warnings point
     std::once_flag bound_;
     bool withMaterialsAndLights_;
 };

@@ -294,7 +294,7 @@ class NothingSilentlyIgnored(unittest.TestCase):
                 # Faces are square: the integrator's own check, pointing at the option.
                 r = run(["--check", "--resolution", "16x8", plain], cwd=tmp)
                 self.assertEqual(r.returncode, 2, r.stderr)
-                self.assertRegex(r.stderr, r"^command line:1:\d+: error: hemicube faces are "
+                self.assertRegex(r.stderr, r"^command line:1:\d+: error: --resolution 16x8: hemicube faces are "
                                            r"square")
                 shown, caret = r.stderr.splitlines()[1:3]  # the command line, a caret under
                 self.assertEqual(caret.index("^"), shown.index("--resolution"), r.stderr)

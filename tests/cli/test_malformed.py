@@ -78,7 +78,7 @@ SCENES = {
     "identifier_bad_character.pbrt": (6, "unexpected character '$'"),
     "image_film_huge_resolution.pbrt": (2, "must be between 1 and 65536, got 2000000000"),
     "image_film_negative_resolution.pbrt": (2, "must be between 1 and 65536, got -640"),
-    "import_missing_file.pbrt": (7, "Import: cannot open 'no_such_file.pbrt'"),
+    "import_missing_file.pbrt": (7, "no_such_file.pbrt': No such file or directory"),
     "include_cycle_a.pbrt": ("include_cycle_b.pbrt", 4, "Include cycle"),
     "include_cycle_b.pbrt": ("include_cycle_a.pbrt", 7, "Include cycle"),
     "include_directory.pbrt": (7, "is a directory"),
@@ -86,7 +86,7 @@ SCENES = {
     "include_error_inside.pbrt": ("include_error_inside_part.pbrt", 3, "takes numbers"),
     "include_error_inside_part.pbrt": (3, "takes numbers"),
     "include_missing_argument.pbrt": (8, "expected a file name"),
-    "include_missing_file.pbrt": (7, "cannot open 'no_such_file.pbrt'"),
+    "include_missing_file.pbrt": (7, "no_such_file.pbrt': No such file or directory"),
     "include_self.pbrt": (7, "Include cycle"),
     "integer_given_1e999.pbrt": (3, "takes integers, not 1e999"),
     "integer_given_fraction.pbrt": (3, "takes integers, not 8.5"),
@@ -127,7 +127,7 @@ SCENES = {
     "plymesh_huge_vertex_count.pbrt": (7, "runs past the end of the file"),
     "plymesh_index_out_of_range.pbrt": (7, "uses vertex 9, but there are only 3 vertices"),
     "plymesh_list_longer_than_file.pbrt": (7, "runs past the end of the file"),
-    "plymesh_missing_file.pbrt": (7, "Unable to open"),
+    "plymesh_missing_file.pbrt": (7, "No such file or directory"),
     "plymesh_negative_list_count.pbrt": (7, "not a whole number >= 0"),
     "plymesh_no_end_header.pbrt": (7, "no end_header line"),
     "plymesh_no_filename.pbrt": (7, "needs parameter 'string filename'"),
@@ -147,7 +147,7 @@ SCENES = {
     "sequence_frames_reversed.pbrt": (7, "0 <= A <= B"),
     "sequence_meshshape_and_positions.pbrt": (6, "not both"),
     "sequence_meshshape_negative.pbrt": (6, "must be -1 or a shape index"),
-    "sequence_meshshape_out_of_range.pbrt": (6, "is 5, but the scene has only 1 shapes"),
+    "sequence_meshshape_out_of_range.pbrt": (6, "is 5, but the scene has only 1 shape"),
     "sequence_negative_normaloffset.pbrt": (6, "must be finite and >= 0"),
     "sequence_no_positions.pbrt": (6, "needs 'point3 positions'"),
     "sequence_ups_count.pbrt": (7, "has 2 vectors for 1 positions"),
@@ -457,7 +457,7 @@ class GeneratedScenes(SceneCase):
                                    'Shape "plymesh" "string filename" "junk.ply"\n')
                 rc, out, err, seconds = run([PBRT, "--check", scene], self.cwd)
                 self.assertEqual(rc, 0, err)
-                self.assertIn("1 triangles", out)
+                self.assertIn("1 triangle,", out)
                 self.assertLess(seconds, MAX_SECONDS)
 
     def test_missing_or_unreadable_scene_file(self):

@@ -119,7 +119,7 @@ class Reliability(unittest.TestCase):
                              os.path.getsize(os.path.join(self.reference, f)))
         r = run([PBRT, "--resume", self.scene], d)
         self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertIn("resumed: %d frame(s) were already complete" % len(done), r.stdout)
+        self.assertIn("resumed: %d frames were already complete" % len(done), r.stdout)
         self.assertSameAsReference(d)
 
     def test_sigterm_while_loading_ends_the_process_at_once_with_130(self):

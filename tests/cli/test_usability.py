@@ -122,6 +122,93 @@ class Describe(unittest.TestCase):
         self.assertIn("  opengl_hemicube_visibility_fast_global  ", r.stdout)
 
 
+WARNINGS_SCENE = """LookAt 0 0 0  0 0 1  0 1 0
+Camera "perspective" "float fov" 90
+Film "image" "integer xresolution" 8 "integer yresolution" 8 "string filename" "out.exr"
+Sampler "stratified" "integer xsamples" 1 "integer ysamples" 1 "bool nosuchparameter" "true"
+SurfaceIntegrator "directlighting"
+WorldBegin
+Material "measured" "string filename" "x.brdf"
+Shape "trianglemesh" "integer indices" [0 1 2] "point P" [-1 -1 3  1 -1 3  0 1 3]
+Shape "cylinder"
+WorldEnd
+"""
+
+
+def warning_lines(stderr):
+    return [l for l in stderr.splitlines() if re.match(r"^\S.*\bwarning: ", l)]
+
+
+class Messages(unittest.TestCase):
+    def scene(self, d, text, name="s.pbrt"):
+        path = os.path.join(d, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def test_check_counts_the_warnings_a_run_prints_in_plain_english(self):
+        with tempfile.TemporaryDirectory() as d:
+            scene = self.scene(d, WARNINGS_SCENE)
+            check = run([PBRT, "--check", scene], cwd=d)
+            self.assertEqual(check.returncode, 0, check.stderr)
+            m = re.search(r"OK \((\d+) (mesh|meshes), (\d+) (triangle|triangles), "
+                          r"(\d+) exact (quadric|quadrics), (\d+) (warning|warnings)\)",
+                          check.stdout)
+            self.assertIsNotNone(m, check.stdout)
+            self.assertEqual(m.group(0), "OK (1 mesh, 1 triangle, 0 exact quadrics, 4 warnings)")
+            full = run([PBRT, scene], cwd=d)
+            self.assertEqual(full.returncode, 0, full.stderr)
+            self.assertEqual(len(warning_lines(full.stderr)), 4, full.stderr)
+            self.assertEqual(warning_lines(check.stderr), warning_lines(full.stderr))
+            # The scene-wide warning points at the integrator's directive.
+            self.assertIn("s.pbrt:5:1: warning: the scene has no light sources", full.stderr)
+
+    def test_every_message_has_a_location_or_the_program_name(self):
+        with tempfile.TemporaryDirectory() as d:
+            scene = self.scene(d, WARNINGS_SCENE)
+            for args in ([scene], ["--check", scene], ["--resolution", "7x7", scene],
+                         ["missing.pbrt"], ["--frobnicate"]):
+                r = run([PBRT] + args, cwd=d)
+                for line in r.stderr.splitlines():
+                    if line.startswith("    "):  # the source line and caret under a message
+                        continue
+                    self.assertRegex(line, r"^(pbrt: |\(pbrt --help|\S+:\d+:\d+: )", args)
+
+    def test_an_option_a_plugin_refuses_is_named_with_its_value(self):
+        r = run([PBRT, "--check", "--resolution", "7x7",
+                 os.path.join(SOURCE, "scenes", "default.pbrt")])
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("error: --resolution 7x7: ", r.stderr)
+        self.assertIn("odd", r.stderr)
+
+    def test_articles_follow_the_noun(self):
+        with tempfile.TemporaryDirectory() as d:
+            scene = self.scene(d, 'Camera "embree"\nWorldBegin\nWorldEnd\n')
+            r = run([PBRT, "--check", scene], cwd=d)
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("'embree' is an accelerator, not a camera", r.stderr)
+            self.assertNotRegex(r.stderr, r"\ba [aeiou]")
+
+    def test_a_path_is_named_once_per_message(self):
+        with tempfile.TemporaryDirectory() as d:
+            cases = [
+                ([PBRT, self.scene(d, 'Include "gone.pbrt"\n')], "gone.pbrt"),
+                ([PBRT, self.scene(d, 'WorldBegin\nShape "plymesh" "string filename" "gone.ply"'
+                                      '\nWorldEnd\n', "p.pbrt")], "gone.ply"),
+                ([os.path.join(BIN, "pbrt-image"), "info", "gone.exr"], "gone.exr"),
+            ]
+            with open(os.path.join(d, "bad.exr"), "w") as f:
+                f.write("not an image")
+            cases.append(([os.path.join(BIN, "pbrt-image"), "info", "bad.exr"], "bad.exr"))
+            for args, path in cases:
+                r = run(args, cwd=d)
+                self.assertNotEqual(r.returncode, 0)
+                first = r.stderr.splitlines()[0]
+                self.assertEqual(first.count(path), 1, first)
+                if "gone" in path:
+                    self.assertIn("No such file or directory", first)
+
+
 def on_terminal(args, cwd, columns=80, stop_after=None, sig=signal.SIGINT):
     """Runs args with stderr on a pseudo-terminal `columns` wide; sends `sig` once `stop_after`
     seconds have passed (None: never). Returns (returncode, what the terminal received)."""

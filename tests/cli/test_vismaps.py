@@ -585,7 +585,7 @@ class ExactVisibility(unittest.TestCase):
             r = run([PBRT] + frames + ["--resume", os.path.join(SCENES, "bunny-exact.pbrt")],
                     cwd=tmp)
             self.assertEqual(r.returncode, 0, r.stderr)
-            self.assertIn("%d frame(s) were already complete" % n, r.stderr + r.stdout)
+            self.assertIn("%d frame%s already complete" % (n, " was" if n == 1 else "s were"), r.stderr + r.stdout)
 
 
 class BadFrames(unittest.TestCase):

@@ -1097,7 +1097,8 @@ TEST(ParserTest, MissingInclude) {
         parseSceneFile(main, diag);
         FAIL() << "no error";
     } catch (const SceneError& e) {
-        expectErrorAt(e, main, 2, 3, "  Include \"nothere.pbrt\"", "cannot open 'nothere.pbrt'");
+        expectErrorAt(e, main, 2, 3, "  Include \"nothere.pbrt\"",
+                      "cannot open '" + dir.path("nothere.pbrt") + "': No such file");
         EXPECT_NE(e.message().find(dir.path("nothere.pbrt")), std::string::npos) << e.message();
     }
 }

@@ -407,8 +407,7 @@ TEST(ShapePlyMesh, Errors) {
     } catch (const SceneError& e) {
         EXPECT_EQ(e.location().line, 12);
         EXPECT_NE(e.message().find("no_such_file.ply"), std::string::npos) << e.message();
-        EXPECT_NE(e.message().find("Unable to open"), std::string::npos)  // assimp's words
-            << e.message();
+        EXPECT_NE(e.message().find("No such file or directory"), std::string::npos) << e.message();
     }
     expectError(plyShape("bad_index.ply"), {"vertex 5", "3 vertices"}, 12);
     expectError(shape("plymesh", {}), {"needs parameter 'string filename'"}, 1);

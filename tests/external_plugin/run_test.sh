@@ -14,7 +14,10 @@ pbrt="$work/prefix/bin/pbrt"
 # The installed pbrt finds its own plugins without any environment variable...
 env -u PBRT_PLUGIN_PATH "$pbrt" --version | grep -q "$work/prefix/lib/pbrt/plugins" \
   || { echo "FAIL: installed pbrt does not use its installed plugin directory"; exit 1; }
-env -u PBRT_PLUGIN_PATH "$pbrt" --list-plugins | grep -q "still_renderer" \
+# (The list is read whole first: grep -q stopping at the first match would make pbrt's
+# further writes fail, and pipefail report that.)
+listed="$(env -u PBRT_PLUGIN_PATH "$pbrt" --list-plugins)"
+grep -q "still_renderer" <<<"$listed" \
   || { echo "FAIL: installed pbrt lists no built-in plugins"; exit 1; }
 
 # ...and loads the external one from PBRT_PLUGIN_PATH.

@@ -1,5 +1,6 @@
 #include "core/image/image_io.h"
 
+#include "core/runtime/error.h"
 #include "core/runtime/stats.h"
 
 #include <fcntl.h>
@@ -153,6 +154,7 @@ void writeEXR(const std::string& path, const RGBImage& image) {
 }
 
 RGBImage readEXR(const std::string& path) {
+    requireReadableFile(path);
     try {
         Imf::InputFile file(path.c_str());
         Imath::Box2i dw = file.header().dataWindow();
@@ -180,7 +182,7 @@ RGBImage readEXR(const std::string& path) {
         file.readPixels(dw.min.y, dw.max.y);
         return image;
     } catch (const std::exception& e) {
-        throw std::runtime_error("cannot read '" + path + "': " + e.what());
+        throw std::runtime_error("cannot read '" + path + "': " + withoutPath(e.what(), path));
     }
 }
 
@@ -285,8 +287,9 @@ RGBImage readPNG(const std::string& path) {
     png_image png;
     std::memset(&png, 0, sizeof png);
     png.version = PNG_IMAGE_VERSION;
+    requireReadableFile(path);
     if (!png_image_begin_read_from_file(&png, path.c_str()))
-        throw std::runtime_error("cannot read '" + path + "': " + png.message);
+        throw std::runtime_error("cannot read '" + path + "': " + withoutPath(png.message, path));
     // 8-bit sRGB whatever the file holds (libpng converts grey, palettes, 16 bits and other
     // gammas); alpha is composited onto the buffer, which starts black.
     png.format = PNG_FORMAT_RGB;
@@ -294,7 +297,7 @@ RGBImage readPNG(const std::string& path) {
     if (!png_image_finish_read(&png, nullptr, bytes.data(), 0, nullptr)) {
         const std::string message = png.message;
         png_image_free(&png);
-        throw std::runtime_error("cannot read '" + path + "': " + message);
+        throw std::runtime_error("cannot read '" + path + "': " + withoutPath(message, path));
     }
     RGBImage image;
     image.width = image.displayWidth = static_cast<int>(png.width);

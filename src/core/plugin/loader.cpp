@@ -91,7 +91,7 @@ ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category, Plugi
                        const char* defaultName = nullptr) {
     const PluginSpec& spec = specOverride ? *specOverride : specOf(d, category);
     if (spec.name.empty() && spec.location.valid())
-        throwSceneError(spec.location, std::string("a ") + categoryNoun(category) +
+        throwSceneError(spec.location, categoryNounWithArticle(category) +
                                            " name must not be empty: name one, or leave the " +
                                            categoryDirective(category) +
                                            " directive out for the default");
@@ -121,10 +121,11 @@ ResolvedPlugin resolve(const SceneDescription& d, PluginCategory category, Plugi
                     if (other == category) continue;
                     if (!registry.findModule(other, r.name).empty() || standInFor(other, r.name)) {
                         throwSceneError(
-                            where, "'" + r.name + "' is a " + categoryNoun(other) + ", not a " +
-                                       categoryNoun(category) + ": name it with the " +
-                                       categoryDirective(other) + " directive (" +
-                                       categoryDirective(other) + " \"" + r.name + "\")");
+                            where, "'" + r.name + "' is " + categoryNounWithArticle(other) +
+                                       ", not " + categoryNounWithArticle(category) +
+                                       ": name it with the " + categoryDirective(other) +
+                                       " directive (" + categoryDirective(other) + " \"" + r.name +
+                                       "\")");
                     }
                 }
                 // Any other integrator name renders by direct lighting (old scenes name many
@@ -398,8 +399,8 @@ std::vector<std::string> compatibilityConflicts(const std::vector<ResolvedPlugin
             if (!other) continue;  // category not loaded (e.g. no accelerator without rays)
             if (other->module->info->providesCapability(req.capability)) continue;
             std::string message = std::string(categoryNoun(r.category)) + " '" + r.name +
-                                  "' needs a " + categoryNoun(req.category) + " that provides '" +
-                                  capabilityName(req.capability) + "', but " +
+                                  "' needs " + categoryNounWithArticle(req.category) +
+                                  " that provides '" + capabilityName(req.capability) + "', but " +
                                   categoryNoun(req.category) + " '" + other->name + "' does not; " +
                                   req.advice;
             SourceLocation where = r.spec

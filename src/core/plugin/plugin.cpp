@@ -49,6 +49,12 @@ const char* categoryNoun(PluginCategory category) {
     return category == PluginCategory::Integrator ? "surface integrator" : categoryName(category);
 }
 
+std::string categoryNounWithArticle(PluginCategory category) {
+    const std::string noun = categoryNoun(category);
+    const bool vowel = std::string("aeiou").find(noun[0]) != std::string::npos;
+    return (vowel ? "an " : "a ") + noun;
+}
+
 const char* categoryDirective(PluginCategory category) {
     switch (category) {
         case PluginCategory::Sampler:

@@ -46,6 +46,8 @@ constexpr PluginCategory kAllCategories[] = {
 const char* categoryName(PluginCategory category);
 // Human wording: "sampler", "camera", "surface integrator", ...
 const char* categoryNoun(PluginCategory category);
+// "a camera", "an accelerator": the noun with its article, for messages.
+std::string categoryNounWithArticle(PluginCategory category);
 // The directive that names a plugin of this category: "Sampler", "SurfaceIntegrator", ...
 const char* categoryDirective(PluginCategory category);
 std::optional<PluginCategory> parseCategory(std::string_view name);

@@ -1,5 +1,13 @@
 #include "core/runtime/error.h"
 
+#include <stdexcept>
+
+#include <cstring>
+
+#include <cstdio>
+
+#include <cerrno>
+
 #include <iostream>
 #include <memory>
 
@@ -49,7 +57,8 @@ std::string formatDiagnostic(Severity severity, const SourceLocation& loc,
                              std::string_view message) {
     std::string out;
     std::string where = loc.str();
-    if (!where.empty()) out += where + ": ";
+    // Without a location, the program's name says where the message comes from.
+    out += where.empty() ? std::string("pbrt: ") : where + ": ";
     out += severity == Severity::Error ? "error: " : "warning: ";
     out += message;
     std::string_view line = loc.sourceLine();
@@ -81,6 +90,34 @@ SceneError::SceneError(const SourceLocation& loc, const std::string& message,
 
 void throwSceneError(const SourceLocation& loc, const std::string& message) {
     throw SceneError(loc, message);
+}
+
+std::string withoutPath(std::string message, const std::string& path) {
+    if (path.empty()) return message;
+    for (const std::string& form : {"\"" + path + "\"", "'" + path + "'", path}) {
+        for (size_t at = message.find(form); at != std::string::npos; at = message.find(form))
+            message.erase(at, form.size());
+    }
+    // Tidy what the cut leaves: "file . x" -> "file. x" (not "Invalid .ply" -> "Invalid.ply"),
+    // doubled spaces.
+    for (size_t at = 0; at + 1 < message.size();) {
+        const char next = message[at + 1];
+        const bool punctuation = next == '.' || next == ',' || next == ':';
+        const bool endsThere = at + 2 >= message.size() || message[at + 2] == ' ';
+        if (message[at] == ' ' && ((punctuation && endsThere) || next == ' ')) {
+            message.erase(at, 1);
+        } else {
+            ++at;
+        }
+    }
+    while (!message.empty() && message.back() == ' ') message.pop_back();
+    return message;
+}
+
+void requireReadableFile(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw std::runtime_error("cannot read '" + path + "': " + std::strerror(errno));
+    std::fclose(f);
 }
 
 Diagnostics::Diagnostics()

@@ -4,7 +4,9 @@
 //     file:line:col: error: message
 //         <the source line>
 //         ^
-// so that editors and humans find the spot. Errors are exceptions (SceneError) carrying the
+// so that editors and humans find the spot; a message without a location reads
+//     pbrt: warning: message
+// Errors are exceptions (SceneError) carrying the
 // location; warnings go through Diagnostics, which also de-duplicates "once" warnings.
 #pragma once
 
@@ -80,6 +82,14 @@ class UsageError : public std::runtime_error {
 
 // Throws SceneError; the one way code reports bad input.
 [[noreturn]] void throwSceneError(const SourceLocation& loc, const std::string& message);
+
+// A library's error message (OpenEXR, assimp, libpng) for a message that names `path` itself:
+// the path taken out of it ("Cannot read image file "a.exr". Bad magic" -> "Cannot read image
+// file. Bad magic"), so that a message names each path once.
+std::string withoutPath(std::string libraryMessage, const std::string& path);
+// Throws "cannot read 'PATH': REASON" (strerror) unless the file can be opened for reading, so
+// that a missing file gets the system's reason and not each library's wording of it.
+void requireReadableFile(const std::string& path);
 
 // Collects warnings. Thread-safe. By default prints each to stderr as it arrives.
 class Diagnostics {

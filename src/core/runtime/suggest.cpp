@@ -50,4 +50,12 @@ std::string quotedList(const std::vector<std::string>& names, const char* lastSe
     return out;
 }
 
+std::string counted(long long n, const std::string& singular, const std::string& plural) {
+    return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
+}
+
+std::string countedWas(long long n, const std::string& singular, const std::string& plural) {
+    return counted(n, singular, plural) + (n == 1 ? " was" : " were");
+}
+
 }  // namespace pbrt

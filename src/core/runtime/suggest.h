@@ -15,4 +15,9 @@ std::vector<std::string> closestNames(std::string_view name,
 // "'a', 'b' or 'c'".
 std::string quotedList(const std::vector<std::string>& names, const char* lastSeparator = " or ");
 
+// "0 shapes", "1 shape", "2 meshes" (plural: singular + "s" unless given).
+std::string counted(long long n, const std::string& singular, const std::string& plural = "");
+// "1 frame was", "3 frames were".
+std::string countedWas(long long n, const std::string& singular, const std::string& plural = "");
+
 }  // namespace pbrt

@@ -469,6 +469,8 @@ struct SceneParser::Impl {
 
     void include(const Token& dir, const StringArg& file) {
         const Frame& cur = top();
+        if (file.text.empty())
+            throwSceneError(dir.location, std::string(dir.text) + ": cannot open '': no file name");
         fs::path p(file.text);
         std::string resolved = p.is_absolute()
                                    ? p.lexically_normal().string()
@@ -488,8 +490,9 @@ struct SceneParser::Impl {
         std::string why;
         const SourceFile* text = load(resolved, &why);
         if (!text)
-            throwSceneError(dir.location, std::string(dir.text) + ": cannot open '" + file.text +
-                                              "' (resolved to '" + resolved + "'): " + why);
+            // The path as resolved (relative to the including file); the caret shows it as typed.
+            throwSceneError(dir.location,
+                            std::string(dir.text) + ": cannot open '" + resolved + "': " + why);
         noteFileRead(resolved);
         push(text, directoryOf(resolved), std::move(identity));
     }

@@ -10,6 +10,7 @@
 #include <glm/matrix.hpp>
 
 #include "core/plugin/camera_util.h"
+#include "core/runtime/suggest.h"
 
 namespace pbrt {
 
@@ -211,9 +212,9 @@ std::vector<glm::vec4> GlMeshImageRenderer::render(
     const std::vector<std::vector<glm::vec3>>& colours, const PerspectiveView& view) {
     const GladGLContext& gl = context_.gl();
     if (colours.size() != meshVertexCounts_.size())
-        throw GlError("GL mesh image: colours for " + std::to_string(colours.size()) +
-                      " meshes, but " + std::to_string(meshVertexCounts_.size()) +
-                      " were uploaded");
+        throw GlError("GL mesh image: colours for " +
+                      counted(static_cast<long long>(colours.size()), "mesh", "meshes") + ", but " +
+                      std::to_string(meshVertexCounts_.size()) + " were uploaded");
     for (size_t m = 0; m < colours.size(); ++m)
         if (colours[m].size() != meshVertexCounts_[m])
             throw GlError("GL mesh image: mesh " + std::to_string(m) + " has " +

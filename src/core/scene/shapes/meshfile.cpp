@@ -13,7 +13,10 @@
 // "meshshape") are these, in this order: assimp's vertices of each placement, which are the
 // file's for PLY and glTF and one per distinct face corner for OBJ (assimp's OBJ importer). A
 // mesh that several nodes use contributes its vertices once for each placement.
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -49,15 +52,19 @@ const aiScene* readTriangulated(Assimp::Importer& importer, const std::string& p
                                 const SourceLocation& loc, const std::string& what) {
     // Read without post-processing first: assimp's triangulation trusts the face indices, so
     // they are checked before it runs (a damaged file would make it read out of bounds).
+    std::FILE* readable = std::fopen(path.c_str(), "rb");
+    if (!readable)
+        throwSceneError(loc, "cannot read " + what + " '" + path + "': " + std::strerror(errno));
+    std::fclose(readable);
     const aiScene* scene = importer.ReadFile(path, 0);
     if (!scene)
-        throwSceneError(loc,
-                        "cannot read " + what + " '" + path + "': " + importer.GetErrorString());
+        throwSceneError(loc, "cannot read " + what + " '" + path +
+                                 "': " + withoutPath(importer.GetErrorString(), path));
     checkAssimpFaces(scene, loc, path);
     scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
     if (!scene)
-        throwSceneError(loc,
-                        "cannot read " + what + " '" + path + "': " + importer.GetErrorString());
+        throwSceneError(loc, "cannot read " + what + " '" + path +
+                                 "': " + withoutPath(importer.GetErrorString(), path));
     return scene;
 }
 

@@ -32,6 +32,7 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include "core/runtime/suggest.h"
 #include "core/scene/shapes/shape_builders.h"
 
 namespace pbrt::shapes {
@@ -287,7 +288,7 @@ void buildPlyMesh(const BuildContext& ctx, Geometry& out) {
     const bool orderKept = scene->mNumMeshes == 1 && header.vertexCount == vertexTotal;
     if (!orderKept && vertexTotal > 0)
         ctx.diag.warning(loc, "assimp read " + std::to_string(vertexTotal) + " vertices in " +
-                                  std::to_string(scene->mNumMeshes) + " meshes from '" +
+                                  counted(scene->mNumMeshes, "mesh", "meshes") + " from '" +
                                   pathString + "', whose header declares " +
                                   (header.vertexCount ? std::to_string(*header.vertexCount)
                                                       : std::string("no vertex count")) +
