@@ -39,6 +39,7 @@
 #include <map>
 #include "cmd/cli_numbers.h"
 #include "cmd/cli_usage.h"
+#include "cmd/picture_labels.h"
 #include "core/geometry/vertex_frames.h"
 #include "core/hemicube/hemicube.h"
 #include "core/image/image_io.h"
@@ -66,10 +67,12 @@ per-frame files (base.ext -> base.<frame>.ext) or a bundle.
 
   info FILE...                  header, texel encoding (binary-rle or coverage-float), the exact
                                 fractions a coverage map records, sizes and per-face byte counts
-  decode [--scale N] FILE OUTPREFIX
+  decode [--scale N] [--no-labels] FILE OUTPREFIX
                                 OUTPREFIX.<face>.exr for each face (px nx py ny pz nz, or
                                 image) and OUTPREFIX.cross.exr/.png, the unfolded cube (the
-                                PNG enlarged N times); a coverage map's texels as grey levels
+                                PNG enlarged N times, each face named in its corner unless
+                                --no-labels or too small); a coverage map's texels as grey
+                                levels
   stats [--json] FILE...        visible fraction (solid-angle weighted) and cosine-weighted
                                 visible fraction (coverage maps: weighted by each texel's
                                 coverage; also their fractional texels and recorded exact
@@ -94,7 +97,9 @@ per-frame files (base.ext -> base.<frame>.ext) or a bundle.
                                 normal (not this scene's sequence)
   render [--size WxH] [--up X Y Z] [--grey | --plain] SCENE SHAPE BASE OUT.png
                                 a picture of that mesh coloured by cosine-weighted visible
-                                fraction (dark blue 0 ... yellow 1), seen from above (--up);
+                                fraction (dark blue 0 ... yellow 1, a colour bar below), seen
+                                from above: --up, else the scene camera's up, else the way an
+                                open surface faces, else the middle of the mesh's extents;
                                 --grey: the fraction as a grey level, unlit (ambient
                                 occlusion); --plain: plain grey under a headlight (no maps
                                 shown); vertices without a map are shown grey (red with --grey)
@@ -220,7 +225,7 @@ pbrt::RGBImage faceImage(const Vismap& m, int face) {
     return img;
 }
 
-int decode(const std::string& file, const std::string& prefix, int scale) {
+int decode(const std::string& file, const std::string& prefix, int scale, bool labels) {
     const std::vector<pbrt::VismapRef> refs = refsOf({file});
     if (refs.size() != 1)
         throw std::runtime_error("'" + file + "' holds " + std::to_string(refs.size()) +
@@ -258,6 +263,17 @@ int decode(const std::string& file, const std::string& prefix, int scale) {
     shown.pixels.resize(static_cast<size_t>(shown.width) * shown.height);
     for (int y = 0; y < shown.height; ++y)
         for (int x = 0; x < shown.width; ++x) shown.at(x, y) = cross.at(x / scale, y / scale);
+    // Each face's name in its top-left corner, in the PNG only (the EXR keeps every texel).
+    if (labels) {
+        const int faceSize = R * scale;
+        const int labelScale = std::max(1, faceSize / 64);
+        if (faceSize >= pbrt::labelWidth("+X", labelScale) * 2)
+            for (size_t f = 0; f < m.faces.size(); ++f)
+                pbrt::drawLabel(shown,
+                                pbrt::cubeFaceName(*pbrt::cubeFaceFromIndex(static_cast<int>(f))),
+                                cell[f][0] * faceSize + 1, cell[f][1] * faceSize + 1, labelScale,
+                                glm::vec3(1.0f, 0.35f, 0.1f), glm::vec3(0.0f));
+    }
     pbrt::writePNG(prefix + ".cross.png", shown);
     std::cout << "wrote " << prefix << ".cross.exr and " << prefix << ".cross.png\n";
     return 0;
@@ -597,6 +613,9 @@ struct VertexResults {
     // and how many faces still disagree with them (a fold, a crease of the normals).
     bool rewound = false;
     size_t facesDisagreeing = 0;
+    // The up of the scene's camera in world space, where the scene places its camera (a LookAt
+    // or another transform before Camera); else zero.
+    glm::dvec3 cameraUp{0.0};
 };
 
 // The orientation the scene's sequence_renderer was given ("auto" where it names none).
@@ -637,6 +656,10 @@ VertexResults loadVertexResults(const std::string& scenePath, int shape, const s
     } else {  // subdivided: triangulate by the control mesh
         for (double v : d.shapes[shape].params.find("indices")->numbers)
             r.indices.push_back(static_cast<uint32_t>(v));
+    }
+    if (d.camera.cameraToWorld != pbrt::Mat4(1.0)) {
+        const glm::dvec3 up(d.camera.cameraToWorld * glm::dvec4(0, 1, 0, 0));
+        if (glm::length(up) > 0) r.cameraUp = glm::normalize(up);
     }
     pbrt::VertexFrameOptions frameOptions;
     r.orientation = sceneOrientation(d, &frameOptions.orientation);
@@ -761,9 +784,61 @@ int ply(const std::string& scenePath, int shape, const std::string& base, const 
 // or a plain grey under the headlight (the mesh without its visibility).
 enum class RenderShading { Ramp, Grey, Plain };
 
+// The up of the picture where --up is not given, and why. The scene camera's up where the scene
+// places its camera; else, for an open surface whose faces mostly face one way (a terrain), the
+// axis they face; else the axis of the middle of the mesh's three extents: models mostly lie
+// along their longest side and stand on the shortest-but-one (the killeroo's z, the bunny's y).
+// A guess for closed meshes, so it is printed with the option that overrides it.
+struct ChosenUp {
+    glm::dvec3 up;
+    std::string why;
+};
+
+ChosenUp chooseUp(const VertexResults& r) {
+    if (glm::length(r.cameraUp) > 0) return {r.cameraUp, "the scene camera's up"};
+    glm::dvec3 facing(0.0);
+    double area = 0;
+    for (size_t t = 0; t + 2 < r.indices.size(); t += 3) {
+        const glm::dvec3 a(r.positions[r.indices[t]]), b(r.positions[r.indices[t + 1]]),
+            c(r.positions[r.indices[t + 2]]);
+        const glm::dvec3 n = glm::cross(b - a, c - a);
+        facing += r.rewound ? -n : n;
+        area += glm::length(n);
+    }
+    auto axisOf = [](const glm::dvec3& v) {
+        int k = 0;
+        for (int i = 1; i < 3; ++i)
+            if (std::abs(v[i]) > std::abs(v[k])) k = i;
+        glm::dvec3 axis(0.0);
+        axis[k] = v[k] < 0 ? -1 : 1;
+        return axis;
+    };
+    if (area > 0 && glm::length(facing) > 0.5 * area)
+        return {axisOf(facing), "the way most of the surface faces"};
+    pbrt::Bounds3 b;
+    for (const glm::vec3& p : r.positions) b.extend(glm::dvec3(p));
+    const glm::dvec3 extent = b.upper - b.lower;
+    int order[3] = {0, 1, 2};
+    std::sort(order, order + 3, [&](int i, int j) { return extent[i] < extent[j]; });
+    glm::dvec3 up(0.0);
+    up[order[1]] = 1;
+    return {up, "the middle of the mesh's extents"};
+}
+
+std::string axisName(const glm::dvec3& v) {
+    for (int i = 0; i < 3; ++i)
+        if (std::abs(v[i]) == 1 && glm::length(v) == 1)
+            return std::string(v[i] > 0 ? "+" : "-") + "xyz"[i];
+    char b[96];
+    std::snprintf(b, sizeof b, "%.3g %.3g %.3g", v.x, v.y, v.z);
+    return b;
+}
+
 int render(const std::string& scenePath, int shape, const std::string& base, const std::string& out,
-           int width, int height, const glm::dvec3& up, RenderShading shading) {
+           int width, int height, const std::optional<glm::dvec3>& givenUp, RenderShading shading) {
     VertexResults r = loadVertexResults(scenePath, shape, base);
+    const ChosenUp chosen = givenUp ? ChosenUp{*givenUp, "--up"} : chooseUp(r);
+    const glm::dvec3 up = chosen.up;
     pbrt::Geometry geometry;
     pbrt::TriangleMesh mesh;
     mesh.positions = r.positions;
@@ -782,37 +857,60 @@ int render(const std::string& scenePath, int shape, const std::string& base, con
     auto* accelerator = dynamic_cast<pbrt::Accelerator*>(plugin.get());
     accelerator->build(geometry);
 
+    // The colour bar's band below the mesh (where the picture shows fractions and is tall
+    // enough for it), then the mesh in the rest, framed so that its bounding sphere fits.
+    const bool bar = shading != RenderShading::Plain && height >= 64 && width >= 64;
+    const int labelScale = std::max(1, height / 240);
+    const int band = bar ? 6 * labelScale + 2 + pbrt::labelHeight(labelScale) + 8 : 0;
+    const int viewHeight = height - band;
     pbrt::Bounds3 b = geometry.bounds();
     glm::dvec3 centre = 0.5 * (b.lower + b.upper);
     double radius = 0.5 * glm::length(b.upper - b.lower);
     glm::dvec3 u = glm::normalize(up);
     glm::dvec3 side, front;
     pbrt::orthonormalBasis(u, &side, &front);
-    glm::dvec3 eye = centre + radius * 3.0 * glm::normalize(0.55 * u + 0.8 * side + 0.9 * front);
+    const double tanHalf = std::tan(0.5 * 28.0 * M_PI / 180.0);  // of the shorter side
+    const double aspect = static_cast<double>(width) / viewHeight;
+    const double tanX = tanHalf * (aspect > 1 ? aspect : 1),
+                 tanY = tanHalf / (aspect > 1 ? 1 : aspect);
+    // The nearest distance at which every corner of the bounding box is in view (camera z =
+    // distance + offset along the view, |x| <= tanX z, |y| <= tanY z), plus a margin.
+    const glm::dvec3 toEye = glm::normalize(0.55 * u + 0.8 * side + 0.9 * front);
+    const glm::dvec3 forward = -toEye;
+    const glm::dvec3 upInView = glm::normalize(u - glm::dot(u, forward) * forward);
+    const glm::dvec3 right = glm::cross(forward, upInView);
+    double distance = 0;
+    for (int k = 0; k < 8; ++k) {
+        const glm::dvec3 corner((k & 1) ? b.upper.x : b.lower.x, (k & 2) ? b.upper.y : b.lower.y,
+                                (k & 4) ? b.upper.z : b.lower.z);
+        const glm::dvec3 o = corner - centre;
+        distance = std::max({distance, std::abs(glm::dot(o, right)) / tanX - glm::dot(o, forward),
+                             std::abs(glm::dot(o, upInView)) / tanY - glm::dot(o, forward)});
+    }
+    distance = 1.08 * std::max(distance, radius);  // never inside the box
+    glm::dvec3 eye = centre + distance * toEye;
     pbrt::Mat4 worldToCamera;
     pbrt::lookAtMatrix(eye, centre, u, &worldToCamera);
     pbrt::Mat4 cameraToWorld = glm::inverse(worldToCamera);
-    const double tanHalf = std::tan(0.5 * 28.0 * M_PI / 180.0);
-    const double aspect = static_cast<double>(width) / height;
 
     pbrt::RGBImage image;
     image.width = width;
     image.height = height;
-    image.pixels.assign(static_cast<size_t>(width) * height, glm::vec3(0.0f));
-    for (int y = 0; y < height; ++y)
+    const glm::vec3 background(shading == RenderShading::Grey ? 0.05f : 0.96f);
+    image.pixels.assign(static_cast<size_t>(width) * height, background);
+    for (int y = 0; y < viewHeight; ++y)
         for (int x = 0; x < width; ++x) {
             glm::vec3 sum(0.0f);
             for (int sy = 0; sy < 2; ++sy)
                 for (int sx = 0; sx < 2; ++sx) {
                     double px = (x + 0.25 + 0.5 * sx) / width * 2 - 1;
-                    double py = 1 - (y + 0.25 + 0.5 * sy) / height * 2;
-                    glm::dvec3 d(px * tanHalf * (aspect > 1 ? aspect : 1),
-                                 py * tanHalf / (aspect > 1 ? 1 : aspect), 1.0);
+                    double py = 1 - (y + 0.25 + 0.5 * sy) / viewHeight * 2;
+                    glm::dvec3 d(px * tanX, py * tanY, 1.0);
                     pbrt::Ray ray = pbrt::cameraToWorldRay(cameraToWorld, glm::dvec3(0.0), d);
                     pbrt::Hit hit;
                     if (!accelerator->intersect(ray, &hit)) {
                         // A dark ground for the grey levels of --grey, which run up to white.
-                        sum += glm::vec3(shading == RenderShading::Grey ? 0.05f : 0.96f);
+                        sum += background;
                         continue;
                     }
                     uint32_t i0 = r.indices[3 * hit.triangle], i1 = r.indices[3 * hit.triangle + 1],
@@ -844,8 +942,22 @@ int render(const std::string& scenePath, int shape, const std::string& base, con
                 }
             image.at(x, y) = sum * 0.25f;
         }
+    if (bar) {
+        const int barWidth = std::max(32, width / 3);
+        pbrt::drawColourBar(image, (width - barWidth) / 2, viewHeight + 4, barWidth, 6 * labelScale,
+                            labelScale, [shading](double f) {
+                                if (shading == RenderShading::Grey) {
+                                    const double linear = f <= 0.04045
+                                                              ? f / 12.92
+                                                              : std::pow((f + 0.055) / 1.055, 2.4);
+                                    return glm::vec3(static_cast<float>(linear));
+                                }
+                                return ramp(f);
+                            });
+    }
     pbrt::writePNG(out, image);
-    std::cout << "wrote " << out << "\n";
+    std::cout << "wrote " << out << " (up " << axisName(up) << ": " << chosen.why
+              << (givenUp ? "" : "; --up X Y Z chooses another") << ")\n";
     return 0;
 }
 
@@ -1194,13 +1306,24 @@ int run(const std::vector<std::string>& a) {
     }
     if (cmd == "decode") {
         int scale = 1;
-        if (!rest.empty() && rest[0] == "--scale") {
-            if (rest.size() < 2) throw Usage("decode: --scale needs a value");
-            scale = static_cast<int>(pbrt::parseCliInteger(rest[1], "decode: --scale", 1, 64));
-            rest.erase(rest.begin(), rest.begin() + 2);
+        bool labels = true;
+        std::vector<std::string> positional;
+        for (size_t i = 0; i < rest.size(); ++i) {
+            if (rest[i] == "--scale") {
+                if (i + 1 >= rest.size()) throw Usage("decode: --scale needs a value");
+                scale =
+                    static_cast<int>(pbrt::parseCliInteger(rest[++i], "decode: --scale", 1, 64));
+            } else if (rest[i] == "--no-labels") {
+                labels = false;
+            } else if (rest[i].rfind("--", 0) == 0) {
+                throw Usage("decode: unknown option '" + rest[i] + "'");
+            } else {
+                positional.push_back(rest[i]);
+            }
         }
-        if (rest.size() != 2) throw Usage("decode needs [--scale N] FILE OUTPREFIX");
-        return decode(rest[0], rest[1], scale);
+        if (positional.size() != 2)
+            throw Usage("decode needs [--scale N] [--no-labels] FILE OUTPREFIX");
+        return decode(positional[0], positional[1], scale, labels);
     }
     if (cmd == "stats") {
         bool json = !rest.empty() && rest[0] == "--json";
@@ -1215,7 +1338,7 @@ int run(const std::vector<std::string>& a) {
     }
     if (cmd == "render") {
         int width = 640, height = 480;
-        glm::dvec3 up(0, 1, 0);
+        std::optional<glm::dvec3> up;
         RenderShading shading = RenderShading::Ramp;
         std::vector<std::string> positional;
         for (size_t i = 0; i < rest.size(); ++i) {
@@ -1234,11 +1357,11 @@ int run(const std::vector<std::string>& a) {
                     pbrt::parseCliInteger(size.substr(x + 1), "render: --size height", 1, 8192));
             } else if (rest[i] == "--up") {
                 if (i + 3 >= rest.size()) throw Usage("render: --up needs X Y Z");
-                up = {pbrt::parseCliNumber(rest[i + 1], "render: --up X"),
-                      pbrt::parseCliNumber(rest[i + 2], "render: --up Y"),
-                      pbrt::parseCliNumber(rest[i + 3], "render: --up Z")};
+                up = glm::dvec3(pbrt::parseCliNumber(rest[i + 1], "render: --up X"),
+                                pbrt::parseCliNumber(rest[i + 2], "render: --up Y"),
+                                pbrt::parseCliNumber(rest[i + 3], "render: --up Z"));
                 i += 3;
-                if (!(glm::length(up) > 0) || !std::isfinite(glm::length(up)))
+                if (!(glm::length(*up) > 0) || !std::isfinite(glm::length(*up)))
                     throw Usage("render: --up needs a non-zero vector");
             } else if (rest[i].rfind("--", 0) == 0) {
                 throw Usage("render: unknown option '" + rest[i] + "'");

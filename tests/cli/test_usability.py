@@ -15,6 +15,8 @@ import termios
 import time
 import unittest
 
+from png_reader import read_png
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 PBRT = os.environ["PBRT"]
@@ -338,6 +340,113 @@ class Signals(unittest.TestCase):
                 self.assertEqual(p.returncode, 130, err)
                 self.assertIn("pbrt: stopped by %s" % signal.Signals(sig).name, err)
                 self.assertFalse(os.path.exists(os.path.join(d, "still.exr")))
+
+
+# A closed box 4 long (x), 1 wide (y) and 2 high (z): standing on its middle extent, z is up.
+BOX = """Film "hemicube_vismap" "string filename" "box.vismap"
+    "integer xresolution" 8 "integer yresolution" 8
+Sampler "hemicube_sampler"
+Camera "hemicube_camera"
+SurfaceIntegrator "visibility"
+Renderer "sequence_renderer" "integer meshshape" 0 "string orientation" "auto"
+WorldBegin
+Shape "trianglemesh" "point P" [0 0 0  4 0 0  4 1 0  0 1 0  0 0 2  4 0 2  4 1 2  0 1 2]
+  "integer indices" [0 2 1  0 3 2  4 5 6  4 6 7  0 1 5  0 5 4  1 2 6  1 6 5  2 3 7  2 7 6
+                     3 0 4  3 4 7]
+WorldEnd
+"""
+
+
+class Pictures(unittest.TestCase):
+    VISMAP = os.path.join(BIN, "pbrt-vismap")
+
+    def box(self, d):
+        path = os.path.join(d, "box.pbrt")
+        with open(path, "w") as f:
+            f.write(BOX)
+        r = run([PBRT, "--quiet", path], cwd=d)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return path
+
+    def test_render_stands_a_closed_mesh_on_its_middle_extent_and_frames_it_whole(self):
+        with tempfile.TemporaryDirectory() as d:
+            scene = self.box(d)
+            out = os.path.join(d, "box.png")
+            r = run([self.VISMAP, "render", scene, "0", os.path.join(d, "box.vismap"), out])
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("up +z: the middle of the mesh's extents", r.stdout)
+            width, height, rows = read_png(out)
+            background = tuple(rows[0][0:3])
+            # Nothing of the mesh on the picture's edges above the colour bar: framed whole.
+            band = [y for y in range(height) if len(set(rows[y][3 * w:3 * w + 3]
+                                                        for w in range(width))) > 1]
+            self.assertTrue(band)
+            mesh_rows = [y for y in band if y < height * 0.8]
+            self.assertGreater(len(mesh_rows), height // 4)  # the mesh fills the view well
+            for y in range(height):
+                for x in (0, width - 1):
+                    self.assertEqual(tuple(rows[y][3 * x:3 * x + 3]), background, (x, y))
+            for x in range(width):
+                self.assertEqual(tuple(rows[0][3 * x:3 * x + 3]), background, x)
+            # --up overrides, and says so.
+            r = run([self.VISMAP, "render", "--up", "0", "1", "0", scene, "0",
+                     os.path.join(d, "box.vismap"), out])
+            self.assertIn("up +y: --up", r.stdout)
+
+    def test_render_puts_a_colour_bar_from_0_to_1_below_the_mesh(self):
+        with tempfile.TemporaryDirectory() as d:
+            scene = self.box(d)
+            out = os.path.join(d, "box.png")
+            r = run([self.VISMAP, "render", scene, "0", os.path.join(d, "box.vismap"), out])
+            self.assertEqual(r.returncode, 0, r.stderr)
+            width, height, rows = read_png(out)
+            # The bar: the lowest run of at least width/4 pixels that all differ from their
+            # neighbours' colour in a smooth ramp, from dark purple (0) to yellow (1).
+            found = None
+            for y in range(height - 1, height // 2, -1):
+                row = [tuple(rows[y][3 * x:3 * x + 3]) for x in range(width)]
+                coloured = [x for x in range(width) if len(set(row[x])) > 1]
+                if len(coloured) >= width // 4:
+                    found = (y, row, coloured)
+                    break
+            self.assertIsNotNone(found, "no colour bar")
+            y, row, coloured = found
+            left, right = row[coloured[0]], row[coloured[-1]]
+            self.assertGreater(left[2], left[1])    # 0: purple, blue above green
+            self.assertGreater(right[0], right[2])  # 1: yellow, red above blue
+            self.assertGreater(right[1], left[1])
+            # --plain shows no fractions, so no bar: every pixel is a grey.
+            run([self.VISMAP, "render", "--plain", scene, "0", os.path.join(d, "box.vismap"),
+                 out])
+            width, height, rows = read_png(out)
+            self.assertTrue(all(len(set(rows[y][3 * x:3 * x + 3])) == 1
+                                for y in range(height) for x in range(width)))
+
+    def test_decode_names_each_face_of_the_unfolded_cube(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.box(d)
+            vismap = os.path.join(d, "box.0.vismap")
+            labelled, plain = os.path.join(d, "l"), os.path.join(d, "p")
+            for prefix, extra in ((labelled, []), (plain, ["--no-labels"])):
+                r = run([self.VISMAP, "decode", "--scale", "4"] + extra + [vismap, prefix])
+                self.assertEqual(r.returncode, 0, r.stderr)
+            # The EXR keeps every texel either way; the PNG differs only in the faces' corners.
+            with open(labelled + ".cross.exr", "rb") as a, open(plain + ".cross.exr", "rb") as b:
+                self.assertEqual(a.read(), b.read())
+            width, height, a = read_png(labelled + ".cross.png")
+            _, _, b = read_png(plain + ".cross.png")
+            face = width // 4
+            cells = {"+X": (2, 1), "-X": (0, 1), "+Y": (1, 0), "-Y": (1, 2), "+Z": (1, 1)}
+            for name, (cx, cy) in cells.items():
+                differ = [(x, y) for y in range(cy * face, (cy + 1) * face)
+                          for x in range(cx * face, (cx + 1) * face)
+                          if a[y][3 * x:3 * x + 3] != b[y][3 * x:3 * x + 3]]
+                self.assertTrue(differ, name)
+                self.assertTrue(all(x < cx * face + face // 2 and y < cy * face + face // 2
+                                    for x, y in differ), name)
+                # Orange ink: red well above blue.
+                self.assertTrue(any(a[y][3 * x] > 200 and a[y][3 * x + 2] < 100
+                                    for x, y in differ), name)
 
 
 if __name__ == "__main__":

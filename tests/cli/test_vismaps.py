@@ -811,7 +811,7 @@ class CoverageMaps(unittest.TestCase):
 
     def test_decode_writes_coverage_as_grey_levels(self):
         out = os.path.join(self.tmp, "decoded")
-        r = run([VISMAP, "decode", self.cov, out])
+        r = run([VISMAP, "decode", "--no-labels", self.cov, out])
         self.assertEqual(r.returncode, 0, r.stderr)
         for face in ("px", "nx", "py", "ny", "pz"):
             self.assertTrue(os.path.exists(out + "." + face + ".exr"))
