@@ -101,6 +101,7 @@ std::string describeAnything(const std::vector<const PluginInfo*>& plugins,
 
 std::vector<std::string> describableNames(const std::vector<const PluginInfo*>& plugins) {
     std::vector<std::string> names;
+    names.reserve(plugins.size());
     for (const PluginInfo* p : plugins) names.push_back(p->name);
     for (const BuiltinTables& b : builtinTables())
         for (const PluginInfo* p : b.tables) names.push_back(p->name);

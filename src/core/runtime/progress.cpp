@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -30,7 +31,7 @@ std::string formatProgressDuration(double seconds) {
     if (seconds < 60) {
         std::snprintf(b, sizeof b, "%.1fs", seconds);
     } else {
-        const long long s = static_cast<long long>(seconds + 0.5);
+        const long long s = std::llround(seconds);
         if (s < 3600) {
             std::snprintf(b, sizeof b, "%lld:%02lld", s / 60, s % 60);
         } else {
