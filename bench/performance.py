@@ -137,6 +137,7 @@ def main():
         if x not in sections:
             sys.exit("performance: unknown section '%s' (sections: %s)" % (x, ", ".join(sections)))
     wanted = lambda section: not only or section in only  # noqa: E731
+    started = time.perf_counter()
 
     def save():  # after each section, so that a failure later keeps what was measured
         os.makedirs(os.path.dirname(args.out), exist_ok=True)
@@ -265,6 +266,10 @@ def main():
             results["bake"] = bake_benchmark(tmp)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    # The capture's own wall time (docs/performance.md says how long a run takes from it); a run
+    # of some sections only keeps the whole capture's.
+    if not only:
+        results["capture_seconds"] = time.perf_counter() - started
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out, "w") as f:
         json.dump(results, f, indent=1)

@@ -2,6 +2,9 @@
 """Turns bench/results/performance.json into docs/performance.md and its figures.
 
     /usr/bin/python3 bench/performance_report.py [JSON]   (Debian's python3 with matplotlib)
+    python3 bench/performance_report.py --docs-only [JSON]  the docs only, not the figures
+    python3 bench/performance_report.py --check [JSON]      exit 1 if a doc differs (ctest
+                                                            docs_generated)
 """
 import json
 import math
@@ -9,6 +12,7 @@ import os
 import sys
 
 CHECK = "--check" in sys.argv[1:]
+DOCS_ONLY = CHECK or "--docs-only" in sys.argv[1:]
 
 
 class _NoFigures:
@@ -24,7 +28,7 @@ class _NoFigures:
         return iter((self, self))
 
 
-if CHECK:
+if DOCS_ONLY:
     plt = _NoFigures()
 else:
     import matplotlib
@@ -99,7 +103,7 @@ def overhead(run):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if a != "--check"]
+    args = [a for a in sys.argv[1:] if a not in ("--check", "--docs-only")]
     path = args[0] if args else os.path.join(ROOT, "bench", "results", "performance.json")
     with open(path) as f:
         res = json.load(f)
@@ -293,6 +297,24 @@ def main():
             r["label"], r["frame_type"], t["pipeline_noop_seconds"],
             t["pipeline_bundle_seconds"], t["pipeline_seconds"], 100 * b, 100 * f))
     v["bundle_overhead_table"] = "\n".join(rows)
+    # Run-to-run noise: the per-frame files do strictly more file system work than the bundle,
+    # so a row where they cost less shows how far two runs of the same work can differ.
+    gaps = [(b - f, "%s (%s)" % (r["label"], r["frame_type"])) for r, b, f in
+            zip(sw, bundle_cost, files_cost)]
+    gap, row = max(gaps)
+    if gap <= 0:
+        sys.exit("performance_report: no row has the per-frame files cheaper than the bundle: "
+                 "revise the noise sentence of %s" % TEMPLATE)
+    v["bundle_noise"] = "%.1f points" % (100 * gap)
+    v["bundle_noise_row"] = row
+    # How long the capture took (performance.py records it from now on).
+    if "capture_seconds" in res:
+        v["capture_time"] = ("\nThe capture in `bench/results/performance.json` took %.0f minutes "
+                             "(`bench/performance.py`'s wall time%s).\n" % (
+                                 res["capture_seconds"] / 60, ", --quick" if res.get("quick")
+                                 else ", --full" if res.get("full") else ""))
+    else:
+        v["capture_time"] = ""
     b = res["bundles"]
     v["bundle_frames"] = "{:,}".format(b["bunny_frames"])
     v["bundle_files"] = "{:,}".format(b["bunny_bundle_files"])
@@ -381,8 +403,8 @@ def main():
                      "/usr/bin/python3 bench/performance_report.py" % (", ".join(stale), path))
         print("performance_report: docs/performance.md and docs/bake.md match %s" % path)
         return
-    print("performance_report: wrote docs/performance.md, docs/bake.md and "
-          "docs/images/performance-*.png")
+    print("performance_report: wrote docs/performance.md, docs/bake.md%s" % (
+        "" if DOCS_ONLY else " and docs/images/performance-*.png"))
 
 
 if __name__ == "__main__":

@@ -86,6 +86,11 @@ def main():
     cases.append(("gl-l9-r16", 'SurfaceIntegrator "opengl_prt" "integer lmax" 9 '
                   '"integer resolution" 16', "opengl_prt, SH order 10, R 16",
                   dict(basis="sh", order=10, resolution=16, gl=True)))
+    # One GL texel a pixel (the default draws 4x4): docs/prt.md quotes what that costs at edges.
+    cases.append(("gl-l9-r16-ss1", 'SurfaceIntegrator "opengl_prt" "integer lmax" 9 '
+                  '"integer resolution" 16 "integer supersample" 1',
+                  "opengl_prt, SH order 10, R 16, supersample 1",
+                  dict(basis="sh", order=10, resolution=16, gl=True, supersample=1)))
     results = []
     with tempfile.TemporaryDirectory() as d:
         reference = os.path.join(d, "reference.exr")
@@ -107,7 +112,8 @@ def main():
                        transfer_seconds=float(s.get("prt_transfer_seconds", 0)),
                        values_per_vertex=int(s.get("prt_transfer_values_per_vertex", 0)),
                        vertices=int(s.get("prt_vertices", 0)),
-                       relight_ms=float(s.get("prt_relight_frame_ms", 0)), **params)
+                       relight_ms=float(s.get("prt_relight_frame_ms", 0)), size=size,
+                       spp=ref_spp, **params)
             results.append(row)
             print("%-32s rmse %.5f (%.2f%%)  %.2f s  %d values/vertex" % (
                 label, row["rmse"], 100 * row["relative_rmse"], row["seconds"],

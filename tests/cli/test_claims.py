@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Claims of the README and docs that hold as written: every test they cite exists, the counts
-they give for the bundled terrain and the pbrt-v2 bunny are the counts of the files, and the
-claim that the hardware and software PRT images agree states its conditions.
+they give for the bundled terrain and the pbrt-v2 bunny are the counts of the files, the
+claim that the hardware and software PRT images agree states its conditions, and the figures
+that are a test's parameters or tolerances (not measurements, so not generated) are the
+test's.
 
 Run by ctest with PBRT_SOURCE_DIR and PBRT_SHARED_SCENES_DIR set."""
 import glob
@@ -85,6 +87,43 @@ class Claims(unittest.TestCase):
         for condition in ["pixel-centre samples", '"integer supersample" 1',
                           "`PrtRender.HardwareAndSoftwareAgree`", "as a scene such as prt-teapot"]:
             self.assertIn(condition, claim)
+
+    # Figures that are a test's own parameters or tolerances, not measurements: the docs quote
+    # them as the tests have them.
+    def test_egl_and_osmesa_frames_are_the_tests(self):
+        test = read("tests/cli/test_hardware.py")
+        frames = re.search(r'"--frames", "0:(\d+)"', test).group(1)
+        self.assertIn('"%s frame(s): 0 of"' % frames, test)
+        for path in ("bench/hardware.md.in", "docs/hardware.md"):
+            self.assertIn("byte-identical maps (%s terrain frames, tested)" % frames,
+                          flat(read(path)), path)
+
+    def test_gl_cross_check_allowance_is_the_tests(self):
+        test = read("tests/integration/vismap_references_test.cpp")
+        divisor = int(re.search(r'accel\(\) == "gl"\)\s*EXPECT_LE\(wrong, decided / (\d+)\)',
+                                test).group(1))
+        allowed = "at most %g%% allowed" % (100 / divisor)
+        for path in ("bench/exact.md.in", "docs/exact.md"):
+            self.assertIn(allowed, read(path), path)
+
+    def test_reference_brackets_are_the_tests(self):
+        test = read("tests/core/hemicube_test.cpp")
+        doc = flat(read("docs/hemicube.md"))
+
+        def constant(pattern):
+            return re.search(pattern, test).group(1)
+
+        width = constant(r"constexpr double kMaxBracketWidth = (\S+);")
+        rounding = constant(r"constexpr double kSumRounding = (\S+);")
+        depth = constant(r"constexpr int kBracketDepth = (\d+);")
+        r = constant(r"Bracket hemicubeBracket\([^)]*\) \{\s*Bracket b;\s*const int r = (\d+);")
+        theta = constant(r"const int thetaSteps = (\d+)")
+        phi = constant(r"phiSteps = (\d+);")
+        for text in ("the local hemicube's texels at R = %s" % r,
+                     "%s x %s cells in (theta, phi)" % (theta, phi), "to %s levels" % depth,
+                     "(to %s of summation rounding)" % rounding,
+                     "narrower than %s (asserted)" % width):
+            self.assertIn(text, doc)
 
 
 if __name__ == "__main__":
