@@ -53,6 +53,11 @@ add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/
 set_tests_properties(cli PROPERTIES TIMEOUT 300 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 
+# Culling in the visibility integrator: the maps of culled runs equal those of traced ones.
+add_test(NAME cli_culling COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_culling.py)
+set_tests_properties(cli_culling PROPERTIES TIMEOUT 900 LABELS cli ENVIRONMENT
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
+
 # The command line as a user meets it: subcommand help, progress, messages, signals.
 add_test(NAME cli_usability COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_usability.py)
 set_tests_properties(cli_usability PROPERTIES TIMEOUT 300 LABELS cli ENVIRONMENT

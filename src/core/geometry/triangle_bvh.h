@@ -30,6 +30,28 @@ class TriangleBvh {
 
     size_t triangleCount() const { return triangles_.size(); }
 
+    // Whether any triangle t with meets(t) lies in a box that `reaches(lower, upper)` accepts,
+    // descending only into accepted boxes; stops at the first.
+    template <typename Reaches, typename Meets>
+    bool any(const Reaches& reaches, const Meets& meets) const {
+        if (nodes_.empty()) return false;
+        uint32_t stack[64];
+        int top = 0;
+        stack[top++] = 0;
+        while (top > 0) {
+            const Node& node = nodes_[stack[--top]];
+            if (!reaches(node.lower, node.upper)) continue;
+            if (node.count > 0) {
+                for (uint32_t k = node.first; k < node.first + node.count; ++k)
+                    if (meets(triangles_[k])) return true;
+            } else {
+                stack[top++] = node.first;
+                stack[top++] = node.right;
+            }
+        }
+        return false;
+    }
+
   private:
     struct Node {
         glm::vec3 lower, upper;

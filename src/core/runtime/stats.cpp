@@ -116,6 +116,7 @@ std::string Stats::toJson(double seconds) const {
     out += "  \"texels_computed\": " + std::to_string(texelsComputed.load()) + ",\n";
     out += "  \"faces_rendered\": " + std::to_string(facesRendered.load()) + ",\n";
     out += "  \"rays_blocked\": " + std::to_string(raysBlocked.load()) + ",\n";
+    out += "  \"rays_culled\": " + std::to_string(raysCulled.load()) + ",\n";
     out += "  \"shading_samples_dropped\": " + std::to_string(shadingSamplesDropped.load()) + ",\n";
     out += "  \"accelerator_built\": " + std::string(acceleratorBuilt ? "true" : "false") + ",\n";
     out += "  \"frames\": " + std::to_string(frames.load()) + ",\n";
@@ -143,6 +144,7 @@ void Stats::reset() {
     frames = 0;
     acceleratorBuilt = false;
     raysBlocked = 0;
+    raysCulled = 0;
     shadingSamplesDropped = 0;
     for (auto& ns : stageNanoseconds_) ns = 0;
     plugins_.clear();

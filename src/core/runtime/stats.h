@@ -24,6 +24,8 @@ class Stats {
     std::atomic<int64_t> raysBlocked{0};  // of raysTraced, those an occluder stopped
     // Shading estimates that were not finite (or negative) and so were written as 0.
     std::atomic<int64_t> shadingSamplesDropped{0};
+    // Samples decided open without a ray: their cone of directions holds no geometry.
+    std::atomic<int64_t> raysCulled{0};
 
     // Where a frame's time goes, summed over threads (thread-seconds): what the benchmarks
     // call visibility work (ray generation and visibility) against the sequence's own overhead
