@@ -131,7 +131,8 @@ def main():
                     help="comma-separated sections to rerun; the rest is kept from --out")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "performance.json"))
     args = ap.parse_args()
-    sections = ("software", "gl", "whole_face", "load", "rss", "output", "bundles", "bake")
+    sections = ("software", "gl", "whole_face", "load", "rss", "output", "bundles", "bake",
+                "culling")
     only = [x for x in args.only.split(",") if x]
     for x in only:
         if x not in sections:
@@ -264,6 +265,13 @@ def main():
         # writing nothing; its before and after pictures; a million triangles' peak memory.
         if wanted("bake"):
             results["bake"] = bake_benchmark(tmp)
+        save()
+
+        # 10. Culling in the visibility integrator: what it removes, what it could remove at
+        # most (tiles whose every ray escapes) and what it costs, on one thread.
+        if wanted("culling"):
+            results["culling"] = culling_benchmark(tmp, killeroo1, repeat,
+                                                   800 if args.quick else 8000)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     # The capture's own wall time (docs/performance.md says how long a run takes from it); a run
@@ -413,6 +421,42 @@ def bundles(tmp, repeat):
                       "seconds": stats["seconds"], "chunk_files": len(os.listdir(bundle)),
                       "most_open_files": most_open}
     shutil.rmtree(work)
+    return out
+
+
+def culling_benchmark(tmp, killeroo1, repeat, frames):
+    out = []
+    terrain = os.path.join(ROOT, "scenes", "geometry", "terrain.pbrt")
+    for label, geometry in (("bunny", BUNNY), ("killeroo", killeroo1), ("terrain", terrain)):
+        for camera in ("hemicube_camera", "hemicube_camera_global"):
+            row = {"label": label, "frame_type": "local" if camera == "hemicube_camera"
+                   else "global", "resolution": 32}
+            for cull in (False, True):
+                work = os.path.join(tmp, "cull-%s-%s-%d" % (label, camera, cull))
+                os.makedirs(work)
+                scene = os.path.join(work, "s.pbrt")
+                with open(scene, "w") as f:
+                    f.write(vismap_scene(geometry, 'SurfaceIntegrator "visibility" "bool cull" '
+                                         '"%s"' % ("true" if cull else "false"), 'Film "film_noop"',
+                                         camera=camera, sampler_resolution=32))
+                best = None
+                for _ in range(repeat):
+                    count = min(frames, 2304) if label == "terrain" else frames
+                    s = run_pbrt(scene, work, "0:%d" % count, extra=("--threads", "1"))
+                    if best is None or s["seconds"] < best["seconds"]:
+                        best = s
+                key = "culled" if cull else "traced"
+                row[key + "_seconds"] = best["seconds"]
+                row["frames"] = best["frames"]
+                if cull:
+                    row["rays_culled"] = best["rays_culled"]
+                    row["rays_in_open_tiles"] = best["rays_in_open_tiles"]
+                    row["rays_traced_culling"] = best["rays_traced"]
+                else:
+                    row["rays"] = best["rays_traced"]
+                shutil.rmtree(work)
+            out.append(row)
+            log("culling", label, camera, row)
     return out
 
 

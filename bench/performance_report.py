@@ -379,6 +379,29 @@ def main():
     v["grid_total_mib"] = "%.0f MiB" % (total / 2 ** 20)
     v["grid_verdict"] = "met" if total < 2 ** 30 else "missed"
 
+    # Culling (section 10).
+    rows = ["| mesh | frame | frames | rays | culled | in open tiles | traced | with culling | "
+            "culling / traced |", "|---|---|---|---|---|---|---|---|---|"]
+    removed, open_share, slowdown = [], [], []
+    for c in res["culling"]:
+        removed.append(c["rays_culled"] / c["rays"])
+        open_share.append(c["rays_in_open_tiles"] / c["rays"])
+        slowdown.append(c["culled_seconds"] / c["traced_seconds"])
+        rows.append("| %s | %s | %s | %s | %.1f%% | %.1f%% | %.2f s | %.2f s | %.2fx |" % (
+            c["label"], c["frame_type"], "{:,}".format(c["frames"]), "{:,}".format(c["rays"]),
+            100 * removed[-1], 100 * open_share[-1], c["traced_seconds"], c["culled_seconds"],
+            slowdown[-1]))
+    v["culling_table"] = "\n".join(rows)
+    v["culling_removed_min"] = "%.0f%%" % (100 * min(removed))
+    v["culling_removed_max"] = "%.0f%%" % (100 * max(removed))
+    v["culling_open_min"] = "%.0f%%" % (100 * min(open_share))
+    v["culling_open_max"] = "%.0f%%" % (100 * max(open_share))
+    v["culling_slowdown_min"] = "%.2fx" % min(slowdown)
+    v["culling_slowdown_max"] = "%.2fx" % max(slowdown)
+    if min(slowdown) < 1:
+        sys.exit("performance_report: culling is now faster than tracing on some mesh; section "
+                 "10 of bench/performance.md.in says it is off because it is slower: revise it")
+
     stale = []
     for template, name in ((TEMPLATE, "performance.md"), (BAKE_TEMPLATE, "bake.md")):
         with open(template) as f:

@@ -117,6 +117,7 @@ std::string Stats::toJson(double seconds) const {
     out += "  \"faces_rendered\": " + std::to_string(facesRendered.load()) + ",\n";
     out += "  \"rays_blocked\": " + std::to_string(raysBlocked.load()) + ",\n";
     out += "  \"rays_culled\": " + std::to_string(raysCulled.load()) + ",\n";
+    out += "  \"rays_in_open_tiles\": " + std::to_string(raysInOpenTiles.load()) + ",\n";
     out += "  \"shading_samples_dropped\": " + std::to_string(shadingSamplesDropped.load()) + ",\n";
     out += "  \"accelerator_built\": " + std::string(acceleratorBuilt ? "true" : "false") + ",\n";
     out += "  \"frames\": " + std::to_string(frames.load()) + ",\n";
@@ -145,6 +146,7 @@ void Stats::reset() {
     acceleratorBuilt = false;
     raysBlocked = 0;
     raysCulled = 0;
+    raysInOpenTiles = 0;
     shadingSamplesDropped = 0;
     for (auto& ns : stageNanoseconds_) ns = 0;
     plugins_.clear();

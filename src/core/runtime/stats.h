@@ -26,6 +26,8 @@ class Stats {
     std::atomic<int64_t> shadingSamplesDropped{0};
     // Samples decided open without a ray: their cone of directions holds no geometry.
     std::atomic<int64_t> raysCulled{0};
+    // With culling: the rays of tiles whose every ray escaped (what culling could save at most).
+    std::atomic<int64_t> raysInOpenTiles{0};
 
     // Where a frame's time goes, summed over threads (thread-seconds): what the benchmarks
     // call visibility work (ray generation and visibility) against the sequence's own overhead

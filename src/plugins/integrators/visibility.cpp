@@ -61,7 +61,9 @@ class VisibilityIntegrator final : public BlockIntegrator {
         // them, the ones in a cone that holds no geometry are open without a ray traced.
         thread_local std::vector<uint8_t> open;
         open.assign(n, 0);
-        const int64_t culled = culler_ ? cullEmptyCones(block, rays, open) : 0;
+        thread_local std::vector<std::vector<uint32_t>> tiles;  // the block's tiles, if made
+        tiles.clear();
+        const int64_t culled = culler_ ? cullEmptyCones(block, rays, open, tiles) : 0;
         thread_local std::vector<Ray> gathered;
         thread_local std::vector<uint32_t> which;
         gathered.clear();
@@ -87,6 +89,16 @@ class VisibilityIntegrator final : public BlockIntegrator {
         Stats::instance().raysTraced += static_cast<int64_t>(gathered.size());
         Stats::instance().raysBlocked += hits;
         Stats::instance().raysCulled += culled;
+        if (culler_) {
+            // The most that culling these tiles could save: the rays of the tiles (or of the
+            // whole block, culled as one) whose every ray escapes.
+            int64_t inOpenTiles = tiles.empty() ? culled : 0;
+            for (const std::vector<uint32_t>& tile : tiles)
+                if (std::all_of(tile.begin(), tile.end(),
+                                [&](uint32_t i) { return out.values[i].x == 1.0f; }))
+                    inOpenTiles += static_cast<int64_t>(tile.size());
+            Stats::instance().raysInOpenTiles += inOpenTiles;
+        }
     }
 
   private:
@@ -99,7 +111,8 @@ class VisibilityIntegrator final : public BlockIntegrator {
     // share an origin and whose cone of directions holds no geometry; the whole block is tried
     // as one cone first. Returns how many were marked.
     int64_t cullEmptyCones(const SampleBlock& block, const RayBlock& rays,
-                           std::vector<uint8_t>& open) const {
+                           std::vector<uint8_t>& open,
+                           std::vector<std::vector<uint32_t>>& tiles) const {
         constexpr int kTile = 8;
         const size_t n = block.samples.size();
         if (n == 0) return 0;
@@ -135,7 +148,6 @@ class VisibilityIntegrator final : public BlockIntegrator {
         const int64_t whole = tryCone(members);
         if (whole > 0) return whole;
         const int tilesX = maxX / kTile + 1, tilesY = maxY / kTile + 1;
-        thread_local std::vector<std::vector<uint32_t>> tiles;
         tiles.resize(static_cast<size_t>(tilesX) * tilesY);
         for (auto& t : tiles) t.clear();
         for (uint32_t i : members) {
