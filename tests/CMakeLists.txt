@@ -96,9 +96,10 @@ set_tests_properties(cli_frames PROPERTIES TIMEOUT 600 LABELS cli ENVIRONMENT
 add_test(NAME docs_generated COMMAND ${Python3_EXECUTABLE}
   ${PROJECT_SOURCE_DIR}/bench/performance_report.py --check)
 set_tests_properties(docs_generated PROPERTIES TIMEOUT 60 LABELS cli)
-# docs/accuracy.md, docs/exact.md, docs/hardware.md and the marked tables of docs/vismaps.md,
-# docs/prt.md and docs/shading.md against bench/results/ (accuracy.csv, what bench/hard_cases.py
-# and bench/hardware.py captured, prt_accuracy.json, shading_convergence.json): bench/report.py
+# docs/accuracy.md, docs/exact.md, docs/hardware.md and the marked regions of docs/vismaps.md,
+# docs/prt.md, docs/shading.md, docs/hemicube.md, docs/reliability.md and docs/cluster.md against
+# bench/results/ (accuracy.csv, what bench/hard_cases.py, bench/hardware.py and
+# bench/doc_figures.py captured, prt_accuracy.json, shading_convergence.json): bench/report.py
 # --check regenerates the text only (no test or render is run) and fails on any difference.
 add_test(NAME docs_generated_report COMMAND ${PBRT_DEBIAN_PYTHON}
   ${PROJECT_SOURCE_DIR}/bench/report.py --check)

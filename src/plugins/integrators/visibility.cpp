@@ -57,8 +57,27 @@ class VisibilityIntegrator final : public BlockIntegrator {
                   const RayBlock& rays, ValueBlock& out) const override {
         const size_t n = block.samples.size();
         out.values.assign(n, glm::vec3(0.0f));
-        // The samples to decide: those with a ray (weight 0: no ray, the value stays 0); of
-        // them, the ones in a cone that holds no geometry are open without a ray traced.
+        // Usually (no culling, every sample with a ray that maxdistance does not shorten) the
+        // rays go to the accelerator as they are, without a copy.
+        bool direct = !culler_;
+        for (size_t i = 0; i < n && direct; ++i)
+            direct = rays.weights[i] != 0.0f && shortened(rays.rays[i]).tMax == rays.rays[i].tMax;
+        if (direct) {
+            thread_local std::vector<uint8_t> blocked;
+            blocked.assign(n, 0);
+            if (n > 0) scene.accelerator().occluded(rays.rays.data(), n, blocked.data());
+            int64_t hits = 0;
+            for (size_t i = 0; i < n; ++i) {
+                hits += blocked[i];
+                out.values[i] = glm::vec3(blocked[i] ? 0.0f : 1.0f);
+            }
+            Stats::instance().raysTraced += static_cast<int64_t>(n);
+            Stats::instance().raysBlocked += hits;
+            return;
+        }
+        // Otherwise the samples to decide are those with a ray (weight 0: no ray, the value
+        // stays 0); of them, the ones in a pyramid that holds no geometry are open without a
+        // ray traced, and the rest are gathered and traced.
         thread_local std::vector<uint8_t> open;
         open.assign(n, 0);
         thread_local std::vector<std::vector<uint32_t>> tiles;  // the block's tiles, if made
