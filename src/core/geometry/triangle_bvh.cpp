@@ -68,30 +68,9 @@ uint32_t TriangleBvh::build(uint32_t begin, uint32_t end, const std::vector<glm:
     return index;
 }
 
-// Appends the triangles of every leaf whose box `reaches` accepts, descending only into the
-// boxes it accepts.
-template <typename Reaches>
-void TriangleBvh::collect(const Reaches& reaches, std::vector<uint32_t>& out) const {
-    if (nodes_.empty()) return;
-    uint32_t stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        const Node& node = nodes_[stack[--top]];
-        if (!reaches(node.lower, node.upper)) continue;
-        if (node.count > 0) {
-            out.insert(out.end(), triangles_.begin() + node.first,
-                       triangles_.begin() + node.first + node.count);
-        } else {
-            stack[top++] = node.first;
-            stack[top++] = node.right;
-        }
-    }
-}
-
 void TriangleBvh::query(const Vec3& eye, const Vec3* normals, int planeCount,
                         std::vector<uint32_t>& out) const {
-    collect(
+    any(
         [&](const glm::vec3& lower, const glm::vec3& upper) {
             for (int p = 0; p < planeCount; ++p) {
                 // The box corner farthest along the normal: if even it is behind, all are.
@@ -103,17 +82,23 @@ void TriangleBvh::query(const Vec3& eye, const Vec3* normals, int planeCount,
             }
             return true;
         },
-        out);
+        [&](uint32_t t) {
+            out.push_back(t);
+            return false;
+        });
 }
 
 void TriangleBvh::overlapping(const Vec3& lower, const Vec3& upper,
                               std::vector<uint32_t>& out) const {
-    collect(
+    any(
         [&](const glm::vec3& nodeLower, const glm::vec3& nodeUpper) {
             return !(nodeLower.x > upper.x || nodeLower.y > upper.y || nodeLower.z > upper.z ||
                      nodeUpper.x < lower.x || nodeUpper.y < lower.y || nodeUpper.z < lower.z);
         },
-        out);
+        [&](uint32_t t) {
+            out.push_back(t);
+            return false;
+        });
 }
 
 }  // namespace pbrt

@@ -31,7 +31,8 @@ class TriangleBvh {
     size_t triangleCount() const { return triangles_.size(); }
 
     // Whether any triangle t with meets(t) lies in a box that `reaches(lower, upper)` accepts,
-    // descending only into accepted boxes; stops at the first.
+    // descending only into accepted boxes (depth first, left child last); stops at the first.
+    // query() and overlapping() are this with a meets() that collects and never stops.
     template <typename Reaches, typename Meets>
     bool any(const Reaches& reaches, const Meets& meets) const {
         if (nodes_.empty()) return false;
@@ -59,8 +60,6 @@ class TriangleBvh {
         uint32_t count = 0;  // leaf: triangle count; inner: 0 (the right child follows left)
         uint32_t right = 0;  // inner: index of the right child
     };
-    template <typename Reaches>
-    void collect(const Reaches& reaches, std::vector<uint32_t>& out) const;
     uint32_t build(uint32_t begin, uint32_t end, const std::vector<glm::vec3>& centroids,
                    const std::vector<glm::vec3>& lower, const std::vector<glm::vec3>& upper);
     std::vector<Node> nodes_;
