@@ -33,6 +33,7 @@
 #include "bake/mesh_document.h"
 #include "cmd/cli_numbers.h"
 #include "core/image/image_io.h"
+#include "core/runtime/error.h"
 #include "core/runtime/parallel.h"
 #include "core/runtime/stats.h"
 #include "core/vismap/vismap_source.h"
@@ -377,6 +378,7 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    pbrt::setDiagnosticProgramName("pbrt-bake");
     std::vector<std::string> args(argv + 1, argv + argc);
     try {
         return run(parse(args));

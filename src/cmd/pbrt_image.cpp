@@ -20,6 +20,7 @@
 #include "cmd/cli_numbers.h"
 #include "cmd/cli_usage.h"
 #include "core/image/image_io.h"
+#include "core/runtime/error.h"
 
 namespace {
 
@@ -203,6 +204,7 @@ int run(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    pbrt::setDiagnosticProgramName("pbrt-image");
     std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
         std::cout << kUsage;

@@ -22,6 +22,7 @@
 #include "cmd/cli_usage.h"
 #include "core/hemicube/hemicube.h"
 #include "core/image/image_io.h"
+#include "core/runtime/error.h"
 #include "core/vismap/vismap.h"
 #include "core/vismap/vismap_source.h"
 #include "prt/haar.h"
@@ -304,6 +305,7 @@ int run(std::vector<std::string> args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    pbrt::setDiagnosticProgramName("pbrt-prt");
     std::vector<std::string> args(argv + 1, argv + argc);
     try {
         return run(args);

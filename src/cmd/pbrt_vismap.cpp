@@ -1392,6 +1392,7 @@ int run(const std::vector<std::string>& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    pbrt::setDiagnosticProgramName("pbrt-vismap");
     std::vector<std::string> args(argv + 1, argv + argc);
     try {
         return run(args);

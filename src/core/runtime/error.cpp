@@ -1,15 +1,11 @@
 #include "core/runtime/error.h"
 
-#include <stdexcept>
-
-#include <cstring>
-
-#include <cstdio>
-
 #include <cerrno>
-
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 namespace pbrt {
 
@@ -58,7 +54,7 @@ std::string formatDiagnostic(Severity severity, const SourceLocation& loc,
     std::string out;
     std::string where = loc.str();
     // Without a location, the program's name says where the message comes from.
-    out += where.empty() ? std::string("pbrt: ") : where + ": ";
+    out += where.empty() ? diagnosticProgramName() + ": " : where + ": ";
     out += severity == Severity::Error ? "error: " : "warning: ";
     out += message;
     std::string_view line = loc.sourceLine();
@@ -90,6 +86,21 @@ SceneError::SceneError(const SourceLocation& loc, const std::string& message,
 
 void throwSceneError(const SourceLocation& loc, const std::string& message) {
     throw SceneError(loc, message);
+}
+
+namespace {
+std::string& programName() {
+    static std::string name = "pbrt";
+    return name;
+}
+}  // namespace
+
+void setDiagnosticProgramName(const std::string& name) {
+    programName() = name;
+}
+
+const std::string& diagnosticProgramName() {
+    return programName();
 }
 
 std::string withoutPath(std::string message, const std::string& path) {

@@ -56,6 +56,11 @@ struct SourceLocation {
 
 enum class Severity { Warning, Error };
 
+// The name a message without a location starts with ("pbrt" unless a tool sets its own, as
+// pbrt-vismap does in main).
+void setDiagnosticProgramName(const std::string& name);
+const std::string& diagnosticProgramName();
+
 // Formats one message in the canonical form, with source line and caret when known.
 std::string formatDiagnostic(Severity severity, const SourceLocation& loc,
                              std::string_view message);
