@@ -52,6 +52,8 @@ import sys
 import tempfile
 import time
 
+from results_json import dumps
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RESULTS = os.path.join(ROOT, "bench", "results")
 OUT = os.path.join(RESULTS, "doc_figures.json")
@@ -479,18 +481,6 @@ def cluster_slurm(build):
 
 SECTIONS = ["hemicube_weights", "bunny_closure", "resume", "prt", "exact_killeroo", "fuzz_growth",
             "cluster_slurm"]
-
-
-def dumps(data):
-    """JSON with one line per entry of each section, so that captures diff by line."""
-    parts = []
-    for key, value in data.items():
-        if isinstance(value, dict):
-            body = ",\n".join("  %s: %s" % (json.dumps(k), json.dumps(v)) for k, v in value.items())
-            parts.append(" %s: {\n%s\n }" % (json.dumps(key), body))
-        else:
-            parts.append(" %s: %s" % (json.dumps(key), json.dumps(value)))
-    return "{\n" + ",\n".join(parts) + "\n}\n"
 
 
 def main():

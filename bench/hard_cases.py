@@ -28,6 +28,8 @@ import re
 import subprocess
 import sys
 
+from results_json import dumps
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RESULTS = os.path.join(ROOT, "bench", "results")
 PIPELINE_FILTER = "HardCase*:Vismap*:*/Vismap*"
@@ -75,18 +77,6 @@ def parse_tagged(line):
                         number(value)
             break
     return record
-
-
-def dumps(data):
-    """JSON with one line per record of each list, so that a new capture diffs by line."""
-    parts = []
-    for key, value in data.items():
-        if isinstance(value, list):
-            body = ",\n".join("  " + json.dumps(v) for v in value)
-            parts.append(" %s: [\n%s\n ]" % (json.dumps(key), body))
-        else:
-            parts.append(" %s: %s" % (json.dumps(key), json.dumps(value)))
-    return "{\n" + ",\n".join(parts) + "\n}\n"
 
 
 def run(args, env=None, timeout=900):

@@ -37,6 +37,8 @@ import sys
 import tempfile
 import time
 
+from results_json import dumps
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENES = os.path.join(ROOT, "scenes")
 RESULTS = os.path.join(ROOT, "bench", "results")
@@ -309,21 +311,6 @@ def embree_vertices(tools, runs, scene):
                 os.remove(os.path.join(d, name))
     return {"scene": scene, "frames": stats["frames"], "rays": stats["rays_traced"],
             "resolution": 32, "seconds": times}
-
-
-def dumps(data):
-    """JSON with one line per entry of each top-level value, so that captures diff by line."""
-    parts = []
-    for key, value in data.items():
-        if isinstance(value, list):
-            body = ",\n".join("  " + json.dumps(v) for v in value)
-            parts.append(" %s: [\n%s\n ]" % (json.dumps(key), body))
-        elif isinstance(value, dict):
-            body = ",\n".join("  %s: %s" % (json.dumps(k), json.dumps(v)) for k, v in value.items())
-            parts.append(" %s: {\n%s\n }" % (json.dumps(key), body))
-        else:
-            parts.append(" %s: %s" % (json.dumps(key), json.dumps(value)))
-    return "{\n" + ",\n".join(parts) + "\n}\n"
 
 
 def main():

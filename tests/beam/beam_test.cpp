@@ -528,10 +528,11 @@ TEST(BeamTracer, QuadricOutlinesConvergeAsTheFourthPower) {
         options.quadricSegments = n;
         const ExactHemicube a = BeamTracer(disk, options).trace(frame, 16, Vec3(0, 0, 1));
         const ExactHemicube b = BeamTracer(sphere, options).trace(frame, 16, Vec3(0, 0, 1));
-        std::printf("[ exact    ] quadric outline table n = %d: disk cosine error %.3g, tilted "
-                    "sphere %.3g\n",
-                    n, std::abs(a.cosineWeightedVisible - diskWant.cosineWeighted),
-                    std::abs(b.cosineWeightedVisible - (1 - q * q * std::cos(tilt))));
+        std::printf(
+            "[ exact    ] quadric outline table n = %d: disk cosine error %.3g, tilted "
+            "sphere %.3g\n",
+            n, std::abs(a.cosineWeightedVisible - diskWant.cosineWeighted),
+            std::abs(b.cosineWeightedVisible - (1 - q * q * std::cos(tilt))));
     }
 }
 

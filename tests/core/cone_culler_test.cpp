@@ -139,7 +139,8 @@ TEST(ConeCuller, NoRayOfAnEmptyPyramidHitsAnything) {
         }
     }
     // The test decides something: a good share of the tiles are empty and were checked.
-    std::printf("[ culler   ] %d empty tiles of 4000, %d ray-triangle pairs checked\n", empties, checked);
+    std::printf("[ culler   ] %d empty tiles of 4000, %d ray-triangle pairs checked\n", empties,
+                checked);
     EXPECT_GT(empties, 100);
     EXPECT_GT(checked, 100000);
 }
