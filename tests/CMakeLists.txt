@@ -58,6 +58,12 @@ add_test(NAME cli_culling COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_D
 set_tests_properties(cli_culling PROPERTIES TIMEOUT 900 LABELS cli ENVIRONMENT
   "PBRT=$<TARGET_FILE:pbrt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
 
+# Occlusion culling in exact_visibility: the exact fractions of the bunny's and the killeroo's
+# vertices equal those of the union of every occluder (1e-12).
+add_test(NAME cli_exact_culling COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_exact_culling.py)
+set_tests_properties(cli_exact_culling PROPERTIES TIMEOUT 900 LABELS cli ENVIRONMENT
+  "PBRT=$<TARGET_FILE:pbrt>;PBRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PBRT_SHARED_SCENES_DIR=${PBRT_SHARED_SCENES_DIR}")
+
 # The command line as a user meets it: subcommand help, progress, messages, signals.
 add_test(NAME cli_usability COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_usability.py)
 set_tests_properties(cli_usability PROPERTIES TIMEOUT 300 LABELS cli ENVIRONMENT

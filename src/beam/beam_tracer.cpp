@@ -1,13 +1,18 @@
 #include "beam/beam_tracer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <optional>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <polyclipping/clipper.hpp>
 
+#include "beam/occlusion_grid.h"
 #include "beam/polygon.h"
 #include "core/runtime/parallel.h"
 
@@ -62,6 +67,22 @@ double regularPolygonSolidAngle(double beta, int n) {
 // Regions at most this many polygons go to Clipper together: a union's cost grows faster than
 // its input (every scan line meets more edges), so crowded regions are halved first.
 constexpr size_t kUnionBatch = 16;
+
+// The occlusion grid has about this many cells along a face's side (an integer number per
+// texel): fine enough that the far triangles of a finely tessellated mesh fall inside covered
+// cells, coarse enough that drawing a near triangle across a face stays cheap.
+constexpr int kOcclusionCellsPerFace = 512;
+
+// Whether the triangles (p, q, c) and (p, q, d) lie on opposite sides of their shared edge p-q,
+// each clearly (sine of the angle at p above 1e-9): then their union covers both sides of it.
+bool oppositeSides(const Point2& p, const Point2& q, const Point2& c, const Point2& d) {
+    const double ex = q.x - p.x, ey = q.y - p.y;
+    const double cx = c.x - p.x, cy = c.y - p.y, dx = d.x - p.x, dy = d.y - p.y;
+    const double sc = ex * cy - ey * cx, sd = ex * dy - ey * dx;
+    const double e = std::hypot(ex, ey);
+    return std::abs(sc) > 1e-9 * e * std::hypot(cx, cy) &&
+           std::abs(sd) > 1e-9 * e * std::hypot(dx, dy) && (sc > 0) != (sd > 0);
+}
 
 Polygon2 rect(double x0, double y0, double x1, double y1) {
     return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
@@ -157,7 +178,7 @@ bool keptExact(const Quadric& q) {
 }  // namespace
 
 BeamTracer::BeamTracer(const Geometry& geometry, const BeamOptions& options)
-    : quadricSegments_(options.quadricSegments) {
+    : occlusionCulling_(options.occlusionCulling), quadricSegments_(options.quadricSegments) {
     if (quadricSegments_ < 3) throw std::invalid_argument("quadric segments must be at least 3");
     const int n = quadricSegments_;
     // A regular n-gon of this circumradius has the disk's area.
@@ -197,6 +218,52 @@ BeamTracer::BeamTracer(const Geometry& geometry, const BeamOptions& options)
         for (uint32_t index : mesh.indices) triangles_.push_back(mesh.positions[index]);
     }
     bvh_ = TriangleBvh(triangles_);
+    if (occlusionCulling_) buildAdjacency();
+}
+
+void BeamTracer::buildAdjacency() {
+    // Vertices are welded by position, whatever mesh they come from: the projections of equal
+    // positions are equal, so two triangles meet exactly along an edge they share.
+    struct PositionHash {
+        size_t operator()(const std::array<uint32_t, 3>& k) const {
+            uint64_t h = 1469598103934665603ull;
+            for (uint32_t v : k) h = (h ^ v) * 1099511628211ull;
+            return static_cast<size_t>(h);
+        }
+    };
+    std::unordered_map<std::array<uint32_t, 3>, uint32_t, PositionHash> ids;
+    ids.reserve(triangles_.size() / 2);
+    vertexIds_.resize(triangles_.size());
+    for (size_t k = 0; k < triangles_.size(); ++k) {
+        std::array<uint32_t, 3> key;
+        for (int a = 0; a < 3; ++a) {
+            const float v = triangles_[k][a] + 0.0f;  // -0 and +0 are one position
+            std::memcpy(&key[a], &v, sizeof v);
+        }
+        vertexIds_[k] = ids.emplace(key, static_cast<uint32_t>(ids.size())).first->second;
+    }
+    // An edge joins two triangles when exactly two corners of two different triangles start it.
+    std::vector<std::pair<uint64_t, uint32_t>> edges;
+    edges.reserve(triangles_.size());
+    for (size_t k = 0; k < triangles_.size(); ++k) {
+        const size_t next = k - k % 3 + (k + 1) % 3;
+        const uint64_t a = vertexIds_[k], b = vertexIds_[next];
+        if (a == b) continue;
+        edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), static_cast<uint32_t>(k));
+    }
+    std::sort(edges.begin(), edges.end());
+    neighbours_.assign(triangles_.size(), -1);
+    for (size_t first = 0; first < edges.size();) {
+        size_t last = first;
+        while (last < edges.size() && edges[last].first == edges[first].first) ++last;
+        const uint32_t c0 = edges[first].second,
+                       c1 = edges[first + 1 < last ? first + 1 : first].second;
+        if (last - first == 2 && c0 / 3 != c1 / 3) {
+            neighbours_[c0] = static_cast<int32_t>(c1 / 3);
+            neighbours_[c1] = static_cast<int32_t>(c0 / 3);
+        }
+        first = last;
+    }
 }
 
 ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
@@ -247,7 +314,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
     const double toInteger = std::ldexp(1.0, bits), toTexel = std::ldexp(1.0, -bits);
 
     std::vector<double> blockedSolid(faceCount, 0), blockedCosine(faceCount, 0);
-    std::vector<int64_t> candidates(faceCount, 0), polygons(faceCount, 0),
+    std::vector<int64_t> candidates(faceCount, 0), polygons(faceCount, 0), culled(faceCount, 0),
         unionVertices(faceCount, 0), partial(faceCount, 0);
 
     parallelFor(faceCount, [&](int64_t f) {
@@ -264,45 +331,166 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             for (int i = range.i0; i < range.i1; ++i) visible[texelIndex(i, j, R)] = 1;
 
         FaceWork work;
+        std::optional<OcclusionGrid> grid;
         bvh_.query(eye, planes, planeCount, work.candidates);
         candidates[f] = static_cast<int64_t>(work.candidates.size());
         const double half = 0.5 * R;
-        auto addPolygon = [&](const std::vector<Vec3>& polygon) {
-            work.clipA.resize(polygon.size());
-            for (size_t k = 0; k < polygon.size(); ++k)
+        // The polygon (texel units, counter-clockwise) that a 3D polygon relative to the eye
+        // covers on the face, clipped to the frustum and the texel range; false when empty.
+        auto project = [&](const Vec3* polygon, size_t n, Polygon2& projected) {
+            work.clipA.resize(n);
+            for (size_t k = 0; k < n; ++k)
                 work.clipA[k] = Vec3(glm::dot(sAxis, polygon[k]), glm::dot(tAxis, polygon[k]),
                                      glm::dot(forward, polygon[k]));
             for (int side = 0; side < 4; ++side) {
                 clipFrustumSide(work.clipA, side, work.clipB);
                 work.clipA.swap(work.clipB);
-                if (work.clipA.empty()) return;
+                if (work.clipA.empty()) return false;
             }
-            Polygon2 projected;
+            projected.clear();
             projected.reserve(work.clipA.size());
             for (const Vec3& h : work.clipA) {
-                if (!(h.z > 0)) return;
+                if (!(h.z > 0)) return false;
                 projected.push_back({(h.x / h.z + 1) * half, (h.y / h.z + 1) * half});
             }
             projected = clipRect(projected, range.i0, range.j0, range.i1, range.j1);
             const double area = signedArea(projected);
-            if (!(area != 0)) return;
+            if (!(area != 0)) return false;
             if (area < 0) std::reverse(projected.begin(), projected.end());
-            work.pieces.push_back(std::move(projected));
+            return true;
         };
-        for (uint32_t t : work.candidates) {
+        // A triangle relative to the eye, or false when it is seen edge-on.
+        auto facing = [&](uint32_t t, Vec3 corners[3]) {
             const size_t first = 3 * static_cast<size_t>(t);
-            const Vec3 a = Vec3(triangles_[first]) - eye, b = Vec3(triangles_[first + 1]) - eye,
-                       c = Vec3(triangles_[first + 2]) - eye;
-            const Vec3 normal = glm::cross(b - a, c - a);
+            for (int k = 0; k < 3; ++k) corners[k] = Vec3(triangles_[first + k]) - eye;
+            const Vec3 normal = glm::cross(corners[1] - corners[0], corners[2] - corners[0]);
             const double length = glm::length(normal);
-            const double reach = std::max({glm::length(a), glm::length(b), glm::length(c)});
-            if (!(length > 0) || std::abs(glm::dot(normal, a)) <= kEdgeOnTolerance * length * reach)
-                continue;
-            addPolygon({a, b, c});
+            const double reach = std::max(
+                {glm::length(corners[0]), glm::length(corners[1]), glm::length(corners[2])});
+            return !(!(length > 0) ||
+                     std::abs(glm::dot(normal, corners[0])) <= kEdgeOnTolerance * length * reach);
+        };
+        if (!occlusionCulling_) {
+            Polygon2 projected;
+            for (uint32_t t : work.candidates) {
+                Vec3 corners[3];
+                if (facing(t, corners) && project(corners, 3, projected))
+                    work.pieces.push_back(projected);
+            }
+            for (const std::vector<Vec3>& outline : outlines)
+                if (project(outline.data(), outline.size(), projected))
+                    work.pieces.push_back(projected);
+        } else {
+            // Nearest first, so that the far occluders find the near ones already drawn.
+            grid.emplace(range.i0, range.i1, range.j0, range.j1,
+                         std::max(1, (kOcclusionCellsPerFace + R - 1) / R));
+            std::vector<std::pair<double, uint32_t>> order;
+            order.reserve(work.candidates.size());
+            for (uint32_t t : work.candidates) {
+                Vec3 c[3];
+                if (facing(t, c))
+                    order.emplace_back(std::min({glm::dot(c[0], c[0]), glm::dot(c[1], c[1]),
+                                                 glm::dot(c[2], c[2])}),
+                                       t);
+            }
+            std::sort(order.begin(), order.end());
+            auto onRangeBoundary = [&](const Point2& p, const Point2& q) {
+                return (p.x == q.x && (p.x == range.i0 || p.x == range.i1)) ||
+                       (p.y == q.y && (p.y == range.j0 || p.y == range.j1));
+            };
+            // A polygon drawn as it is, all of its edges open for good: a quadric's outline, or a
+            // triangle cut by the frustum or the horizon (its edges are no longer the mesh's).
+            auto keepOpen = [&](const Polygon2& p) {
+                grid->addInterior(p);
+                for (size_t k = 0; k < p.size(); ++k) {
+                    const Point2 &a = p[k], &b = p[(k + 1) % p.size()];
+                    if (!onRangeBoundary(a, b)) grid->addEdge(a, b, +1);
+                }
+            };
+            Polygon2 projected;
+            for (const std::vector<Vec3>& outline : outlines)
+                if (project(outline.data(), outline.size(), projected)) {
+                    keepOpen(projected);
+                    work.pieces.push_back(projected);
+                }
+            auto onFace = [&](const Vec3& p) {
+                const Vec3 h(glm::dot(sAxis, p), glm::dot(tAxis, p), glm::dot(forward, p));
+                return Point2{(h.x / h.z + 1) * half, (h.y / h.z + 1) * half};
+            };
+            auto same = [](const Point2& a, const Point2& b) { return a.x == b.x && a.y == b.y; };
+            std::vector<uint8_t> keptWhole(triangles_.size() / 3, 0);
+            for (const auto& [distance, t] : order) {
+                (void)distance;
+                Vec3 c[3];
+                facing(t, c);
+                if (!project(c, 3, projected)) continue;
+                if (grid->covers(projected)) {
+                    ++culled[f];
+                    continue;
+                }
+                work.pieces.push_back(projected);
+                const Point2 p[3] = {onFace(c[0]), onFace(c[1]), onFace(c[2])};
+                const bool whole = projected.size() == 3 &&
+                                   ((same(projected[0], p[0]) && same(projected[1], p[1]) &&
+                                     same(projected[2], p[2])) ||
+                                    (same(projected[0], p[2]) && same(projected[1], p[1]) &&
+                                     same(projected[2], p[0])));
+                if (!whole) {
+                    keepOpen(projected);
+                    continue;
+                }
+                grid->addInterior(projected);
+                keptWhole[t] = 1;
+                const size_t first = 3 * static_cast<size_t>(t);
+                for (int k = 0; k < 3; ++k) {
+                    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+                    // The same segment, in the same order, from either side of the edge.
+                    const bool forwards = vertexIds_[first + k] < vertexIds_[first + k1];
+                    const Point2& from = forwards ? p[k] : p[k1];
+                    const Point2& to = forwards ? p[k1] : p[k];
+                    const int32_t n = neighbours_[first + k];
+                    bool closes = false;
+                    if (n >= 0 && keptWhole[n]) {
+                        // The neighbour's corner off the shared edge.
+                        const size_t other = 3 * static_cast<size_t>(n);
+                        for (int m = 0; m < 3; ++m) {
+                            const uint32_t id = vertexIds_[other + m];
+                            if (id != vertexIds_[first + k] && id != vertexIds_[first + k1]) {
+                                const Point2 d = onFace(Vec3(triangles_[other + m]) - eye);
+                                closes = oppositeSides(p[k], p[k1], p[k2], d);
+                                break;
+                            }
+                        }
+                    }
+                    grid->addEdge(from, to, closes ? -1 : +1);
+                }
+            }
+            grid->finish();
+            polygons[f] = static_cast<int64_t>(work.pieces.size());
+            // A piece inside texels the grid covers wholly changes none of the other texels,
+            // and those texels are decided from the grid: it needs neither splitting nor a
+            // union. (The frame's totals then come from the texels' pieces, phase 2 below.)
+            size_t keep = 0;
+            for (size_t k = 0; k < work.pieces.size(); ++k) {
+                const Polygon2& piece = work.pieces[k];
+                double x0 = piece[0].x, x1 = x0, y0 = piece[0].y, y1 = y0;
+                for (const Point2& q : piece) {
+                    x0 = std::min(x0, q.x);
+                    x1 = std::max(x1, q.x);
+                    y0 = std::min(y0, q.y);
+                    y1 = std::max(y1, q.y);
+                }
+                if (grid->rectCovered(std::floor(x0), std::floor(y0), std::ceil(x1), std::ceil(y1)))
+                    continue;
+                if (keep != k) work.pieces[keep] = std::move(work.pieces[k]);
+                ++keep;
+            }
+            work.pieces.resize(keep);
         }
-        for (const std::vector<Vec3>& outline : outlines) addPolygon(outline);
-        polygons[f] = static_cast<int64_t>(work.pieces.size());
-        if (work.pieces.empty()) return;
+        if (!grid) polygons[f] = static_cast<int64_t>(work.pieces.size());
+        if (work.pieces.empty() &&
+            !(grid && grid->anyTexelCovered(range.i0, range.j0, range.i1, range.j1)))
+            return;
 
         const double toFace = 2.0 / R;
         auto faceCoordinates = [&](const Polygon2& texels) {
@@ -348,7 +536,17 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         while (!stack.empty()) {
             Region region = std::move(stack.back());
             stack.pop_back();
-            if (region.pieces.empty()) continue;
+            if (grid && grid->rectCovered(region.i0, region.j0, region.i1, region.j1)) {
+                coverWholly(region);
+                continue;
+            }
+            if (region.pieces.empty()) {
+                // Its pieces were dropped as inside covered texels: find those texels.
+                if (grid && (region.i1 - region.i0) * (region.j1 - region.j0) > 1 &&
+                    grid->anyTexelCovered(region.i0, region.j0, region.i1, region.j1))
+                    splitRegion(region, stack);
+                continue;
+            }
             const double full = double(region.i1 - region.i0) * (region.j1 - region.j0);
             if (oneCovers(region.pieces, full)) {
                 coverWholly(region);
@@ -368,6 +566,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
 
         // The union of a region's pieces (Clipper), as outer contours and holes.
         ClipperLib::Paths paths, united;
+        ClipperLib::Clipper clipper;  // one per face, cleared between unions: fewer allocations
         auto unite = [&](std::vector<Polygon2>& pieces) {
             if (pieces.size() <= 1) return std::move(pieces);
             paths.clear();
@@ -381,7 +580,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
                 inputArea += std::abs(ClipperLib::Area(path));
                 paths.push_back(std::move(path));
             }
-            ClipperLib::Clipper clipper;
+            clipper.Clear();
             clipper.AddPaths(paths, ClipperLib::ptSubject, true);
             united.clear();
             // Clipper returns false both when it has nothing to do (no edge that is not
@@ -417,7 +616,8 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             const int64_t t = texelIndex(static_cast<int>(std::floor(cell.x0)),
                                          static_cast<int>(std::floor(cell.y0)), R);
             const double width = cell.x1 - cell.x0, height = cell.y1 - cell.y0;
-            if (oneCovers(cell.pieces, width * height)) {
+            if ((grid && grid->rectCovered(cell.x0, cell.y0, cell.x1, cell.y1)) ||
+                oneCovers(cell.pieces, width * height)) {
                 const Polygon2 whole = rect(cell.x0, cell.y0, cell.x1, cell.y1);
                 coveredSolid[t] += signedSolidAngle(faceCoordinates(whole));
                 addToTotals(whole);
@@ -453,25 +653,40 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             std::vector<Polygon2> contours = unite(leaf.pieces);
             for (const Polygon2& contour : contours) {
                 unionVertices[f] += static_cast<int64_t>(contour.size());
-                addToTotals(contour);
+                if (!grid) addToTotals(contour);
             }
             // Halve along texel lines down to single texels, each integrated in closed form.
+            // With the grid, the union lacks the pieces inside the texels the grid covers, so
+            // those are decided from the grid, and the totals are summed from the rest.
             stack.push_back({std::move(contours), leaf.i0, leaf.i1, leaf.j0, leaf.j1});
             while (!stack.empty()) {
                 Region region = std::move(stack.back());
                 stack.pop_back();
+                if (grid && grid->rectCovered(region.i0, region.j0, region.i1, region.j1)) {
+                    coverWholly(region);
+                    continue;
+                }
                 double area = 0;
                 for (const Polygon2& p : region.pieces) area += signedArea(p);
                 const double full = double(region.i1 - region.i0) * (region.j1 - region.j0);
-                if (!(area > 0)) continue;
+                if (!(area > 0)) {
+                    if (grid && (region.i1 - region.i0) * (region.j1 - region.j0) > 1 &&
+                        grid->anyTexelCovered(region.i0, region.j0, region.i1, region.j1))
+                        splitRegion(region, stack);
+                    continue;
+                }
                 // The union's contours do not overlap: their areas add up to the covered area.
                 if (full - area <= kFullTolerance) {
                     for (int j = region.j0; j < region.j1; ++j)
                         for (int i = region.i0; i < region.i1; ++i)
                             visible[texelIndex(i, j, R)] = 0;
+                    if (grid)
+                        for (const Polygon2& p : region.pieces) addToTotals(p);
                     continue;
                 }
                 if (region.i1 - region.i0 == 1 && region.j1 - region.j0 == 1) {
+                    if (grid)
+                        for (const Polygon2& p : region.pieces) addToTotals(p);
                     double solid = 0;
                     for (const Polygon2& p : region.pieces)
                         solid += signedSolidAngle(faceCoordinates(p));
@@ -494,6 +709,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
         cosine += blockedCosine[f];
         out.candidates += candidates[f];
         out.polygons += polygons[f];
+        out.culled += culled[f];
         out.unionVertices += unionVertices[f];
         out.partialTexels += partial[f];
     }

@@ -30,6 +30,10 @@ namespace pbrt::beam {
 
 struct BeamOptions {
     int quadricSegments = 4096;
+    // Leave out of the union the occluders that provably lie inside it (occlusion_grid.h), and
+    // decide the texels the grid proves covered without a union. The covered set is the same;
+    // the fractions agree to rounding (the tests hold them to 1e-12).
+    bool occlusionCulling = true;
 };
 
 struct ExactHemicube {
@@ -43,9 +47,10 @@ struct ExactHemicube {
     // or the view (a global one), normalized by pi.
     double visibleFraction = 1;
     double cosineWeightedVisible = 1;
-    // Work done: candidate triangles from the BVH, polygons that reached a face, vertices of the
-    // unions, and texels partly covered.
-    int64_t candidates = 0, polygons = 0, unionVertices = 0, partialTexels = 0;
+    // Work done: candidate triangles from the BVH, polygons that reached a face, those left out
+    // as inside the union of nearer ones (occlusion culling), vertices of the unions, and texels
+    // partly covered.
+    int64_t candidates = 0, polygons = 0, culled = 0, unionVertices = 0, partialTexels = 0;
 };
 
 class BeamTracer {
@@ -62,12 +67,19 @@ class BeamTracer {
     size_t triangleCount() const { return bvh_.triangleCount(); }
 
   private:
+    void buildAdjacency();
+
     struct Sphere {
         Vec3 centre;
         double radius;
     };
     std::vector<glm::vec3> triangles_;  // 3 per triangle, world space
+    // Per corner: the welded vertex (the same position, the same id), and the triangle across
+    // the edge from this corner to the next one (-1: a boundary or non-manifold edge).
+    std::vector<uint32_t> vertexIds_;
+    std::vector<int32_t> neighbours_;
     TriangleBvh bvh_;
+    bool occlusionCulling_;
     std::vector<std::vector<Vec3>> diskOutlines_;  // world space
     std::vector<Sphere> spheres_;
     int quadricSegments_;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <random>
 #include <string>
@@ -413,6 +414,137 @@ TEST(BeamTracer, RandomSoupsKeepTheirInvariants) {
             }
         }
     }
+}
+
+// A height field of nx x ny cells over [x0, x1] x [y0, y1] at height z + bump(x, y): one mesh,
+// its cells split into two triangles that share their edges.
+TriangleMesh heightField(int nx, int ny, double x0, double x1, double y0, double y1,
+                         const std::function<double(double, double)>& height) {
+    std::vector<Vec3> points;
+    std::vector<uint32_t> indices;
+    for (int j = 0; j <= ny; ++j)
+        for (int i = 0; i <= nx; ++i) {
+            const double x = x0 + (x1 - x0) * i / nx, y = y0 + (y1 - y0) * j / ny;
+            points.emplace_back(x, y, height(x, y));
+        }
+    auto at = [&](int i, int j) { return static_cast<uint32_t>(j * (nx + 1) + i); };
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            indices.insert(indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+            indices.insert(indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        }
+    return meshOf(points, indices);
+}
+
+// Traces a scene with and without occlusion culling from a few eyes near the origin, local and
+// global, at several R: the same texels and totals to 1e-12. Returns the most triangles culled
+// in one local frame at R = 32.
+int64_t expectCullingChangesNothing(const Geometry& scene, std::mt19937& rng) {
+    std::uniform_real_distribution<double> u(-1, 1);
+    BeamOptions without;
+    without.occlusionCulling = false;
+    const BeamTracer culled(scene, {}), whole(scene, without);
+    int64_t most = 0;
+    for (int trial = 0; trial < 3; ++trial) {
+        const Vec3 eye(0.005 * u(rng), 0.005 * u(rng), 0.002 * u(rng));
+        for (bool local : {true, false}) {
+            HemicubeFrame frame = localFrame(eye, 0.3 * trial);
+            frame.local = local;
+            for (int R : {4, 16, 32}) {
+                const ExactHemicube a = culled.trace(frame, R, Vec3(0.2, 0.1, 1));
+                const ExactHemicube b = whole.trace(frame, R, Vec3(0.2, 0.1, 1));
+                const std::string where = "trial " + std::to_string(trial) +
+                                          (local ? " local" : " global") + " R " +
+                                          std::to_string(R);
+                EXPECT_EQ(b.culled, 0) << where;
+                EXPECT_EQ(a.candidates, b.candidates) << where;
+                EXPECT_NEAR(a.visibleFraction, b.visibleFraction, 1e-12) << where;
+                EXPECT_NEAR(a.cosineWeightedVisible, b.cosineWeightedVisible, 1e-12) << where;
+                double worst = 0;
+                for (size_t f = 0; f < a.visible.size(); ++f)
+                    for (size_t t = 0; t < a.visible[f].size(); ++t)
+                        worst = std::max(worst, std::abs(a.visible[f][t] - b.visible[f][t]));
+                EXPECT_LE(worst, 1e-12) << where;
+                EXPECT_EQ(a.partialTexels, b.partialTexels) << where;
+                if (local && R == 32) most = std::max(most, a.culled);
+            }
+        }
+    }
+    return most;
+}
+
+// Occlusion culling leaves out only what the union already holds: with and without it, every
+// texel and both totals agree to rounding, on sheets that fold, bumps with silhouettes, a far
+// layer behind a near one, a closed mesh, a quadric, local and global frames and several R. And
+// it does cull: most of a far layer behind a flat near sheet is left out.
+TEST(BeamTracer, OcclusionCullingKeepsEveryTexel) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Geometry scene;
+    // A flat near sheet, and a far layer behind it.
+    scene.meshes.push_back(
+        heightField(12, 12, -0.7, 0.7, -0.7, 0.7, [](double, double) { return 1.0; }));
+    const size_t farTriangles = 2 * 40 * 40;
+    scene.meshes.push_back(
+        heightField(40, 40, -1.5, 1.5, -1.5, 1.5, [](double, double) { return 2.5; }));
+    // A bumpy sheet beside it, steep enough to fold over itself as seen from the eye.
+    scene.meshes.push_back(heightField(24, 8, 0.4, 2.4, -1.5, -0.3, [&](double x, double y) {
+        return 1.2 + 0.35 * std::sin(9 * x) * std::cos(7 * y);
+    }));
+    // A sheet folded back onto itself along a shared edge (both halves on one side of it, the
+    // edge at y = 0.8 on the face), against the open sky, and behind the edge a row of tiny
+    // triangles that straddle it: below the edge only they cover anything.
+    scene.meshes.push_back(
+        meshOf({{-0.5, 0.8, 1.0}, {0.1, 0.8, 1.0}, {-0.2, 1.1, 1.0}, {-0.2, 0.95, 1.15}},
+               {0, 1, 2, 1, 0, 3}));
+    {
+        std::vector<Vec3> points;
+        std::vector<uint32_t> indices;
+        for (int k = 0; k < 40; ++k) {
+            const double x = -0.45 + 0.0125 * k, z = 1.1;
+            for (const Vec3& p :
+                 {Vec3(x - 0.002, 0.7985, 1), Vec3(x + 0.002, 0.7985, 1), Vec3(x, 0.8015, 1)}) {
+                points.push_back(z * p);
+                indices.push_back(static_cast<uint32_t>(points.size() - 1));
+            }
+        }
+        scene.meshes.push_back(meshOf(points, indices));
+    }
+    // A closed mesh: an octahedron subdivided once, at random tilt.
+    {
+        std::vector<Vec3> points;
+        std::vector<uint32_t> indices;
+        const Vec3 centre(-1.2, -1.1, 1.8);
+        const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+        for (const Vec3& a : axes) points.push_back(centre + 0.5 * a);
+        const uint32_t faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                                      {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+        for (const auto& f : faces) indices.insert(indices.end(), {f[0], f[1], f[2]});
+        scene.meshes.push_back(meshOf(points, indices));
+    }
+    Quadric sphere;
+    sphere.kind = Quadric::Kind::Sphere;
+    sphere.radius = 0.3;
+    sphere.objectToWorld = translateMatrix(Vec3(0.9, 1.0, 1.5));
+    scene.quadrics.push_back(sphere);
+
+    const int64_t culledFar = expectCullingChangesNothing(scene, rng);
+    // The far layer lies behind the near sheet: all of it but its rim can be left out.
+    std::printf("[ exact    ] occlusion culling left out %lld of %zu far-layer triangles\n",
+                static_cast<long long>(culledFar), farTriangles);
+    EXPECT_GT(culledFar, static_cast<int64_t>(farTriangles / 2));
+
+    // A disk overhead that covers the whole top face and part of each side face, over a far
+    // tessellated layer: faces and texels decided by the grid alone.
+    Geometry overhead;
+    Quadric disk;
+    disk.kind = Quadric::Kind::Disk;
+    disk.radius = 1;
+    disk.objectToWorld = translateMatrix(Vec3(0, 0, 0.5));
+    overhead.quadrics.push_back(disk);
+    overhead.meshes.push_back(
+        heightField(30, 30, -4, 4, -4, 4, [](double x, double y) { return 2 + 0.1 * x * y; }));
+    EXPECT_GT(expectCullingChangesNothing(overhead, rng), 0);
 }
 
 // Hard cases stay stable: a large triangle 1e-9 above the eye (almost a hemisphere of it), a

@@ -34,6 +34,10 @@ class ExactVisibility final : public SurfaceIntegrator {
              {"integer", "xresolution", "32",
               "with Film \"film_noop\": texels per face side (even)"},
              {"integer", "yresolution", "32", "must equal xresolution"},
+             {"bool", "cull", "true",
+              "leave out of the union every occluder that nearer ones provably cover, and "
+              "decide the texels they cover wholly without a union (the same covered set: "
+              "the fractions agree to rounding; false computes the union of every occluder)"},
              {"integer", "quadricsegments", "4096",
               "sides of the polygon that stands in for the outline of a sphere or disk (kept "
               "at the true solid angle or area; the rest is of order segments^-4)"}},
@@ -88,6 +92,7 @@ class ExactVisibility final : public SurfaceIntegrator {
             params.fail("quadricsegments",
                         "'integer quadricsegments' must be between 8 and 1048576");
         s.beam.quadricSegments = segments;
+        s.beam.occlusionCulling = params.getBool("cull");
         return std::make_unique<ExactVisibility>(s, context.diagnostics);
     }
 
@@ -142,9 +147,11 @@ class ExactVisibility final : public SurfaceIntegrator {
         // Running totals, added and published under one lock so the last write is the largest.
         std::lock_guard<std::mutex> lock(statsMutex_);
         candidates_ += exact.candidates;
+        culled_ += exact.culled;
         unionVertices_ += exact.unionVertices;
         partialTexels_ += exact.partialTexels;
         stats.setValue("exact_candidate_triangles", std::to_string(candidates_));
+        stats.setValue("exact_culled_triangles", std::to_string(culled_));
         stats.setValue("exact_union_vertices", std::to_string(unionVertices_));
         stats.setValue("exact_partial_texels", std::to_string(partialTexels_));
     }
@@ -155,7 +162,7 @@ class ExactVisibility final : public SurfaceIntegrator {
     std::shared_ptr<const HemicubeWeights> weights_;
     std::unique_ptr<beam::BeamTracer> tracer_;
     std::mutex statsMutex_;
-    int64_t candidates_ = 0, unionVertices_ = 0, partialTexels_ = 0;
+    int64_t candidates_ = 0, culled_ = 0, unionVertices_ = 0, partialTexels_ = 0;
 };
 
 }  // namespace pbrt
