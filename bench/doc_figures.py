@@ -393,18 +393,29 @@ def exact_killeroo(build, vertices=48):
         with open(scene, "w") as f:
             f.write(header + 'Renderer "sequence_renderer" "integer meshshape" 0 '
                     '"integer frames" [0 %d]\nWorldBegin\n%sWorldEnd\n' % (vertices, world))
+        # The same scene with occlusion culling off: the union of every occluder.
+        whole = os.path.join(d, "killeroo-exact-whole.pbrt")
+        with open(scene) as f, open(whole, "w") as g:
+            g.write(f.read().replace('"integer xresolution" 32 "integer yresolution" 32\n',
+                                     '"integer xresolution" 32 "integer yresolution" 32 '
+                                     '"bool cull" "false"\n'))
         for k in range(vertices):
-            run([pbrt, "--quiet", "--stats", "s.json", "--frames", "%d:%d" % (k, k + 1), scene],
-                cwd=d)
-            with open(os.path.join(d, "s.json")) as f:
-                s = json.load(f)
-            frames.append({"frame": k, "candidates": int(s["exact_candidate_triangles"]),
-                           "union_vertices": int(s["exact_union_vertices"]),
-                           "partial_texels": int(s["exact_partial_texels"]),
-                           "visibility_seconds": s["stage_seconds"]["visibility"],
-                           "seconds": s["seconds"]})
+            record = {"frame": k}
+            for name, path in (("", scene), ("_without_culling", whole)):
+                run([pbrt, "--quiet", "--stats", "s.json", "--frames", "%d:%d" % (k, k + 1),
+                     path], cwd=d)
+                with open(os.path.join(d, "s.json")) as f:
+                    s = json.load(f)
+                record.update({"candidates" + name: int(s["exact_candidate_triangles"]),
+                               "culled" + name: int(s.get("exact_culled_triangles", 0)),
+                               "union_vertices" + name: int(s["exact_union_vertices"]),
+                               "partial_texels" + name: int(s["exact_partial_texels"]),
+                               "visibility_seconds" + name: s["stage_seconds"]["visibility"],
+                               "seconds" + name: s["seconds"]})
+            frames.append(record)
     return {"command": "pbrt --stats --frames k:k+1 on the killeroo at Loop level 3 "
-                       "(bench/accuracy.py's mesh scene), exact_visibility R = 32",
+                       "(bench/accuracy.py's mesh scene), exact_visibility R = 32, with "
+                       "occlusion culling (the default) and with \"bool cull\" \"false\"",
             "level": 3, "resolution": 32, "frames": frames}
 
 

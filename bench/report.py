@@ -639,6 +639,11 @@ MESH_LABELS = {"killeroo L0": "killeroo, Loop level 0", "killeroo L1": "killeroo
                "killeroo L2": "killeroo, level 2", "killeroo L3": "killeroo, level 3",
                "bunny": "bunny"}
 DEFAULT_SEGMENTS = 4096  # exact_visibility's "integer quadricsegments"
+# History, not a capture: exact_visibility's seconds per vertex at R = 32 in
+# bench/results/accuracy.csv as of commit 8cd5f89 (2026-12-21), before occlusion culling. The
+# targets of docs/exact.md are 10x these.
+BUNNY_VERTICES = 34834  # the bunny's frames (bunny.pbrt, meshshape 0)
+EXACT_BEFORE_CULLING = {"bunny": 0.05359752272727272, "killeroo L3": 0.563649744680851}
 
 
 def exact_values(curves, rows, exact_printed, v):
@@ -697,6 +702,15 @@ def exact_values(curves, rows, exact_printed, v):
         ratios.append(x32["seconds_per_vertex"] / em["seconds_per_vertex"])
         growth.append(x128["seconds_per_vertex"] / x32["seconds_per_vertex"])
     v["exact_cost_table"] = "\n".join(lines)
+    for scene, key in (("bunny", "bunny"), ("killeroo L3", "k3")):
+        before = EXACT_BEFORE_CULLING[scene]
+        now = row(scene, "exact", 32)["seconds_per_vertex"]
+        v["exact_%s_before" % key] = table_ms(before)
+        v["exact_%s_now" % key] = table_ms(now)
+        v["exact_%s_gain" % key] = "%.2f" % (before / now)
+        v["exact_%s_verdict" % key] = "met" if before / now >= 10 else "missed"
+    v["exact_bunny_all_minutes"] = "%d" % round(
+        BUNNY_VERTICES * row("bunny", "exact", 32)["seconds_per_vertex"] / 60)
     claim(all(0.67 < g < 1.5 for g in growth),
           "on real meshes the exact cost 'hardly' grows with R")
     v["exact_r128_over_r32"] = fixed(et128 / et32, 1)
@@ -1022,7 +1036,7 @@ def doc_figure_values(fig, prt_rows_json, rows, v):
 
     # docs/exact.md: the killeroo's vertices one at a time.
     e = fig["exact_killeroo"]
-    frames = sorted(e["frames"], key=lambda x: x["visibility_seconds"])
+    frames = sorted(e["frames"], key=lambda x: x["visibility_seconds_without_culling"])
     worst3 = frames[-3:]
     v["exact_killeroo_vertices"] = str(len(frames))
     level = [r for r in rows if r["scene"] == "killeroo L%d" % e["level"]]
@@ -1030,12 +1044,29 @@ def doc_figure_values(fig, prt_rows_json, rows, v):
     v["exact_killeroo_triangles"] = "%dk" % round(level[0]["triangles"] / 1e3)
     v["exact_killeroo_date"] = e["date"]
     v["exact_killeroo_worst_candidates"] = span_thousands([x["candidates"] for x in worst3])
-    v["exact_killeroo_worst_union"] = span_thousands([x["union_vertices"] for x in worst3])
+    v["exact_killeroo_worst_union"] = span_thousands(
+        [x["union_vertices_without_culling"] for x in worst3])
+    v["exact_killeroo_worst_union_culled"] = span_thousands([x["union_vertices"] for x in worst3])
+    v["exact_killeroo_worst_seconds_without"] = span(
+        [x["visibility_seconds_without_culling"] for x in worst3], sig, " to ") + " s"
     v["exact_killeroo_worst_seconds"] = span([x["visibility_seconds"] for x in worst3], sig,
                                              " to ") + " s"
+    v["exact_killeroo_worst_culled"] = span(
+        [100.0 * x["culled"] / x["candidates"] for x in worst3], sig, " to ") + "%"
     median = frames[len(frames) // 2]
     v["exact_killeroo_median_candidates"] = count(median["candidates"])
+    v["exact_killeroo_median_seconds_without"] = duration(
+        median["visibility_seconds_without_culling"])
     v["exact_killeroo_median_seconds"] = duration(median["visibility_seconds"])
+    with_culling = sum(x["visibility_seconds"] for x in frames)
+    without_culling = sum(x["visibility_seconds_without_culling"] for x in frames)
+    v["exact_killeroo_culling_speedup"] = "%.2f" % (without_culling / with_culling)
+    v["exact_killeroo_culled_share"] = "%.1f%%" % (
+        100.0 * sum(x["culled"] for x in frames) / sum(x["candidates"] for x in frames))
+    claim(all(x["candidates"] == x["candidates_without_culling"] for x in frames),
+          "exact_killeroo: the same candidates with and without culling")
+    claim(all(x["culled_without_culling"] == 0 for x in frames),
+          "exact_killeroo: nothing culled with culling off")
 
 
 def span_thousands(values):

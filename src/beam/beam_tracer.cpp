@@ -72,6 +72,9 @@ constexpr size_t kUnionBatch = 16;
 // texel): fine enough that the far triangles of a finely tessellated mesh fall inside covered
 // cells, coarse enough that drawing a near triangle across a face stays cheap.
 constexpr int kOcclusionCellsPerFace = 512;
+// Faces with fewer candidates than this unite them all: their union is cheap, and drawing the
+// grid (and a quadric's outline of thousands of edges on it) would cost more than it saves.
+constexpr size_t kCullingMinimumCandidates = 256;
 
 // Whether the triangles (p, q, c) and (p, q, d) lie on opposite sides of their shared edge p-q,
 // each clearly (sine of the angle at p above 1e-9): then their union covers both sides of it.
@@ -370,7 +373,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             return !(!(length > 0) ||
                      std::abs(glm::dot(normal, corners[0])) <= kEdgeOnTolerance * length * reach);
         };
-        if (!occlusionCulling_) {
+        if (!occlusionCulling_ || work.candidates.size() < kCullingMinimumCandidates) {
             Polygon2 projected;
             for (uint32_t t : work.candidates) {
                 Vec3 corners[3];
