@@ -475,15 +475,9 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             // union. (The frame's totals then come from the texels' pieces, phase 2 below.)
             size_t keep = 0;
             for (size_t k = 0; k < work.pieces.size(); ++k) {
-                const Polygon2& piece = work.pieces[k];
-                double x0 = piece[0].x, x1 = x0, y0 = piece[0].y, y1 = y0;
-                for (const Point2& q : piece) {
-                    x0 = std::min(x0, q.x);
-                    x1 = std::max(x1, q.x);
-                    y0 = std::min(y0, q.y);
-                    y1 = std::max(y1, q.y);
-                }
-                if (grid->rectCovered(std::floor(x0), std::floor(y0), std::ceil(x1), std::ceil(y1)))
+                const Box2 box = boundingBox(work.pieces[k]);
+                if (grid->rectCovered(std::floor(box.x0), std::floor(box.y0), std::ceil(box.x1),
+                                      std::ceil(box.y1)))
                     continue;
                 if (keep != k) work.pieces[keep] = std::move(work.pieces[k]);
                 ++keep;

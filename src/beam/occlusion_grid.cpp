@@ -32,17 +32,11 @@ OcclusionGrid::OcclusionGrid(int i0, int i1, int j0, int j1, int cellsPerTexel)
 
 bool OcclusionGrid::covers(const Polygon2& polygon) const {
     if (polygon.empty() || width_ <= 0 || height_ <= 0) return false;
-    double x0 = polygon[0].x, x1 = x0, y0 = polygon[0].y, y1 = y0;
-    for (const Point2& p : polygon) {
-        x0 = std::min(x0, p.x);
-        x1 = std::max(x1, p.x);
-        y0 = std::min(y0, p.y);
-        y1 = std::max(y1, p.y);
-    }
-    const int c0 = clampIndex(std::floor(toCellX(x0) - kMargin), width_);
-    const int c1 = clampIndex(std::floor(toCellX(x1) + kMargin), width_);
-    const int r0 = clampIndex(std::floor(toCellY(y0) - kMargin), height_);
-    const int r1 = clampIndex(std::floor(toCellY(y1) + kMargin), height_);
+    const Box2 box = boundingBox(polygon);
+    const int c0 = clampIndex(std::floor(toCellX(box.x0) - kMargin), width_);
+    const int c1 = clampIndex(std::floor(toCellX(box.x1) + kMargin), width_);
+    const int r0 = clampIndex(std::floor(toCellY(box.y0) - kMargin), height_);
+    const int r1 = clampIndex(std::floor(toCellY(box.y1) + kMargin), height_);
     for (int r = r0; r <= r1; ++r) {
         const int64_t row = static_cast<int64_t>(r) * width_;
         for (int c = c0; c <= c1; ++c)

@@ -1,10 +1,22 @@
 #include "beam/polygon.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
 
 namespace pbrt::beam {
+
+Box2 boundingBox(const Polygon2& polygon) {
+    Box2 box{polygon[0].x, polygon[0].y, polygon[0].x, polygon[0].y};
+    for (const Point2& p : polygon) {
+        box.x0 = std::min(box.x0, p.x);
+        box.x1 = std::max(box.x1, p.x);
+        box.y0 = std::min(box.y0, p.y);
+        box.y1 = std::max(box.y1, p.y);
+    }
+    return box;
+}
 
 double signedArea(const Polygon2& polygon) {
     const size_t n = polygon.size();

@@ -24,6 +24,12 @@ struct Point2 {
 };
 using Polygon2 = std::vector<Point2>;
 
+// The bounding box of a non-empty polygon.
+struct Box2 {
+    double x0, y0, x1, y1;
+};
+Box2 boundingBox(const Polygon2& polygon);
+
 // Signed area (shoelace), positive when counter-clockwise.
 double signedArea(const Polygon2& polygon);
 

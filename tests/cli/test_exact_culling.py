@@ -13,6 +13,7 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from prerequisites import skip_or_fail  # noqa: E402
+from test_culling import render  # noqa: E402
 
 PBRT = os.environ["PBRT"]
 VISMAP = os.path.join(os.path.dirname(PBRT), "pbrt-vismap")
@@ -36,17 +37,6 @@ WorldBegin
 Include "{path}"
 WorldEnd
 """.format(camera=camera, cull="true" if cull else "false", frames=frames, path=path)
-
-
-def render(directory, text):
-    os.makedirs(directory)
-    with open(os.path.join(directory, "s.pbrt"), "w") as f:
-        f.write(text)
-    r = subprocess.run([PBRT, "--quiet", "--stats", "stats.json", "s.pbrt"], cwd=directory,
-                       capture_output=True, text=True, timeout=900)
-    assert r.returncode == 0, r.stderr
-    with open(os.path.join(directory, "stats.json")) as f:
-        return json.load(f)
 
 
 def headers(directory):
