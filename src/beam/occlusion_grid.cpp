@@ -78,7 +78,7 @@ void OcclusionGrid::addInterior(const Polygon2& convex) {
         const int c1 = std::min(width_ - 1, static_cast<int>(std::floor(b - 0.5)));
         if (c0 > c1) continue;
         std::memset(&inside_[static_cast<size_t>(r) * width_ + c0], 1,
-                    static_cast<size_t>(c1 - c0 + 1));
+                    static_cast<size_t>(c1) - static_cast<size_t>(c0) + 1);
     }
 }
 
