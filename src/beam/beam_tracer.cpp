@@ -363,9 +363,12 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             return true;
         };
         // A triangle relative to the eye, or false when it is seen edge-on.
-        auto facing = [&](uint32_t t, Vec3 corners[3]) {
+        auto relative = [&](uint32_t t, Vec3 corners[3]) {
             const size_t first = 3 * static_cast<size_t>(t);
             for (int k = 0; k < 3; ++k) corners[k] = Vec3(triangles_[first + k]) - eye;
+        };
+        auto facing = [&](uint32_t t, Vec3 corners[3]) {
+            relative(t, corners);
             const Vec3 normal = glm::cross(corners[1] - corners[0], corners[2] - corners[0]);
             const double length = glm::length(normal);
             const double reach = std::max(
@@ -425,7 +428,7 @@ ExactHemicube BeamTracer::trace(const HemicubeFrame& frame, int resolution,
             for (const auto& [distance, t] : order) {
                 (void)distance;
                 Vec3 c[3];
-                facing(t, c);
+                relative(t, c);  // the order holds only triangles not seen edge-on
                 if (!project(c, 3, projected)) continue;
                 if (grid->covers(projected)) {
                     ++culled[f];
